@@ -1,0 +1,5 @@
+import sys
+
+from ujfe.cli import main
+
+sys.exit(main())

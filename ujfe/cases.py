@@ -1,0 +1,101 @@
+"""Case files (TOML, read with ``tomllib``) and the built-in cases.
+
+A case file has the tables ``[geometry]`` (m), ``[material]`` (E [Pa], density [kg/m³],
+poisson; applies to every component) with optional per-component sub-tables such as
+``[material.cross_pin]``, ``[mesh]`` (element counts), ``[supports]`` and ``[joint]``
+(alpha_deg, psi_deg), plus optional top-level ``name`` and ``description``. Omitted fields
+take the canonical defaults of REFERENCE.md §2. The schema is documented in ``docs/cases.md``.
+Built-in names are the files in ``cases/``: ``case1``–``case4`` (the study's Table 4.2 on the
+canonical geometry) and ``seed1``–``seed4`` (the same on the seed geometry: cross-pin length
+and yoke offset 1.0 m).
+"""
+from __future__ import annotations
+
+import tomllib
+from dataclasses import replace
+from pathlib import Path
+
+from ujfe.errors import InputError
+from ujfe.geometry import COMPONENTS, STEEL, JointParameters
+from ujfe.sections import Material
+from ujfe.validation import (BORE_FIELDS, GEOMETRY_FIELDS, MATERIAL_FIELDS, MESH_FIELDS,
+                             number)
+
+CASES_DIR = Path(__file__).resolve().parent.parent / "cases"
+SECTIONS = {
+    "geometry": GEOMETRY_FIELDS + tuple(BORE_FIELDS),
+    "mesh": tuple(MESH_FIELDS),
+    "supports": ("input_end", "output_end", "bearing_stiffness"),
+    "joint": ("alpha_deg", "psi_deg"),
+}
+TOP_LEVEL = ("name", "description", "material", *SECTIONS)
+
+
+def builtin_cases() -> list[str]:
+    """Names of the case files shipped in ``cases/``."""
+    return sorted(p.stem for p in CASES_DIR.glob("*.toml"))
+
+
+def _check_keys(where: str, table, allowed) -> None:
+    if not isinstance(table, dict):
+        raise InputError(f"{where}: a table, got {table!r}")
+    for key in table:
+        if key not in allowed:
+            raise InputError(f"{where}.{key}: unknown key; allowed: {', '.join(allowed)}"
+                             if where else f"{key}: unknown key; allowed: {', '.join(allowed)}")
+
+
+def _material(where: str, table: dict, base: Material) -> Material:
+    _check_keys(where, table, MATERIAL_FIELDS)
+    values = {k: number(f"{where}.{k}", table[k]) if k != "poisson" else
+              number(f"{where}.{k}", table[k], low_open=False, high=0.5)
+              for k in MATERIAL_FIELDS if k in table}
+    return replace(base, **values)
+
+
+def parameters_from_dict(data: dict) -> JointParameters:
+    """JointParameters from the tables of a case file (validated, unknown keys rejected)."""
+    _check_keys("", data, TOP_LEVEL)
+    values: dict = {}
+    for section, keys in SECTIONS.items():
+        table = data.get(section, {})
+        _check_keys(section, table, keys)
+        for key, value in table.items():
+            values[MESH_FIELDS.get(key, key) if section == "mesh" else key] = value
+    materials_table = data.get("material", {})
+    _check_keys("material", materials_table, MATERIAL_FIELDS + COMPONENTS)
+    shared = _material("material", {k: v for k, v in materials_table.items()
+                                    if k in MATERIAL_FIELDS}, STEEL)
+    values["materials"] = {
+        c: _material(f"material.{c}", materials_table[c], shared) if c in materials_table
+        else shared for c in COMPONENTS}
+    if "bearing_stiffness" in values and isinstance(values["bearing_stiffness"], list):
+        values["bearing_stiffness"] = tuple(values["bearing_stiffness"])
+    return JointParameters(**values)
+
+
+def read_case(case: str | Path) -> JointParameters:
+    """Parameters of a built-in case name (``case1`` …) or a TOML file path."""
+    path = Path(case)
+    if path.suffix != ".toml" and not path.exists():
+        if str(case) not in builtin_cases():
+            raise InputError(f"case: a TOML file or one of {', '.join(builtin_cases())}, "
+                             f"got {str(case)!r}")
+        path = CASES_DIR / f"{case}.toml"
+    try:
+        with open(path, "rb") as handle:
+            data = tomllib.load(handle)
+    except FileNotFoundError:
+        raise InputError(f"case: an existing TOML file or a built-in case name, got {str(case)!r}") from None
+    except tomllib.TOMLDecodeError as error:
+        raise InputError(f"case: a valid TOML file, {path} is malformed ({error})") from None
+    except OSError as error:
+        raise InputError(f"case: a readable TOML file, got {str(case)!r} ({error.strerror})") from None
+    return parameters_from_dict(data)
+
+
+def case_name(case: str | Path) -> str:
+    """A short label: the built-in name or the file's stem."""
+    return Path(case).stem
+
+

@@ -1,0 +1,138 @@
+"""``python -m ujfe``: modal analysis, the case table, model export.
+
+Bad input of any kind ends in one line on stderr naming the argument or field and what is
+allowed, exit code 2, and nothing written.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+import ujfe
+from ujfe.cases import case_name
+from ujfe.element import BEAM_THEORIES
+from ujfe.errors import InputError
+from ujfe.export import export_json, export_mtx, write_atomically
+from ujfe.geometry import SUPPORT_KINDS
+
+SEED_CASES = ("case1", "case2", "case3", "case4")
+CASES_BAND_HZ = 100.0
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """argparse whose usage errors are one line and exit 2."""
+
+    def error(self, message: str):
+        sys.stderr.write(f"{self.prog}: {message}\n")
+        raise SystemExit(2)
+
+
+def cases_table(beam: str = "timoshenko", band_hz: float = CASES_BAND_HZ) -> pd.DataFrame:
+    """The Table 4.3 analogue: every mode in [0, band] Hz of case1–case4, side by side."""
+    columns = {}
+    for case in SEED_CASES:
+        f = ujfe.load_case(case, beam=beam).modal().frequencies_hz
+        columns[case] = pd.Series(f[f <= band_hz])
+    table = pd.DataFrame(columns)
+    table.index = pd.RangeIndex(1, len(table) + 1, name="mode")
+    return table
+
+
+def _add_model_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("case", help="a TOML case file or a built-in name (case1 … case4, seed1 … seed4)")
+    parser.add_argument("--beam", choices=BEAM_THEORIES, default="timoshenko",
+                        help="beam theory (default timoshenko; euler-bernoulli is the study's)")
+    parser.add_argument("--alpha", type=float, default=None, metavar="DEG",
+                        help="shaft inclination α [deg], in [0, 90) (default: the case's, 0)")
+    parser.add_argument("--psi", type=float, default=None, metavar="DEG",
+                        help="input angle ψ [deg] (default: the case's, 0)")
+    parser.add_argument("--output-end", choices=SUPPORT_KINDS, default=None,
+                        help="support of the output shaft's end (default: the case's)")
+
+
+def _model(args) -> ujfe.Model:
+    changes = {k: v for k, v in (("alpha_deg", args.alpha), ("psi_deg", args.psi),
+                                 ("output_end", args.output_end)) if v is not None}
+    return ujfe.load_case(args.case, beam=args.beam, **changes)
+
+
+def _emit(text: str, out: str | None) -> None:
+    if out is None:
+        sys.stdout.write(text)
+    else:
+        write_atomically(Path(out), lambda tmp: tmp.write_text(text))
+
+
+def cmd_cases(args) -> None:
+    table = cases_table(args.beam)
+    print(table.to_string(float_format=lambda v: f"{v:.4f}", na_rep=""))
+    if args.out:
+        write_atomically(Path(args.out), lambda tmp: table.to_csv(tmp))
+
+
+def cmd_modal(args) -> None:
+    model = _model(args)
+    result = model.modal(args.modes)
+    if args.format == "json":
+        data = {"case": case_name(args.case), "beam": model.beam,
+                "alpha_deg": model.params.alpha_deg, "psi_deg": model.params.psi_deg,
+                **result.to_dict()}
+        _emit(json.dumps(data, indent=1) + "\n", args.out)
+    elif args.format == "csv":
+        _emit(result.table.to_csv(index=False), args.out)
+    else:
+        header = (f"{case_name(args.case)}: {model.free_dofs} free DOF, {result.zero_modes} "
+                  f"zero-frequency modes, beam {model.beam}\n")
+        _emit(header + result.table.to_string(index=False, float_format=lambda v: f"{v:.6g}")
+              + "\n", args.out)
+
+
+def cmd_export(args) -> None:
+    model = _model(args)
+    out = Path(args.out)
+    stem = case_name(args.case)
+    if args.format == "json":
+        export_json(model, out / f"{stem}.json")
+        print(out / f"{stem}.json")
+    else:
+        for path in export_mtx(model, out, stem):
+            print(path)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = OneLineParser(prog="python -m ujfe", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
+
+    p = sub.add_parser("cases", help="frequencies in 0–100 Hz of case1–case4 side by side")
+    p.add_argument("--beam", choices=BEAM_THEORIES, default="timoshenko")
+    p.add_argument("--out", help="also write the table as CSV to this file")
+    p.set_defaults(run=cmd_cases)
+
+    p = sub.add_parser("modal", help="natural frequencies and zero modes of one case")
+    _add_model_options(p)
+    p.add_argument("--modes", type=int, default=None, help="number of lowest modes (default all)")
+    p.add_argument("--format", choices=("table", "csv", "json"), default="table")
+    p.add_argument("--out", help="write to this file instead of stdout")
+    p.set_defaults(run=cmd_modal)
+
+    p = sub.add_parser("export", help="the model as JSON, or its reduced M and K as Matrix Market")
+    _add_model_options(p)
+    p.add_argument("--format", choices=("json", "mtx"), required=True)
+    p.add_argument("--out", default=".", help="directory (default .)")
+    p.set_defaults(run=cmd_export)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        args.run(args)
+    except InputError as error:
+        sys.stderr.write(f"{error}\n")
+        return 2
+    return 0

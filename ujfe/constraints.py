@@ -1,0 +1,58 @@
+"""Constraints as a sparse transformation u = T q, and the reduced matrices Tᵀ A T.
+
+u holds every nodal DOF (6 per node, global frame); q the independent coordinates. A pin
+joint's pin-end node takes the yoke-tip node's three translations and its rotation vector
+plus β · axis, β the free rotation about the pin axis (one coordinate per joint) — valid for
+any axis direction. Fixed DOFs (clamps, pinned supports) are dropped from q. Members meeting
+at a node share that node, which joins them rigidly without any constraint.
+"""
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from ujfe.geometry import Mesh
+
+FIXED_BY_SUPPORT = {"clamped": np.arange(6), "pinned": np.arange(3), "elastic": np.arange(0)}
+
+
+def fixed_dofs(mesh: Mesh) -> np.ndarray:
+    """Global DOF indices held at zero by the supports."""
+    return np.array(sorted(6 * s.node + d for s in mesh.supports for d in FIXED_BY_SUPPORT[s.kind]),
+                    dtype=int)
+
+
+def constraint_transformation(n_nodes: int, pin_joints, fixed: np.ndarray) -> sp.csr_matrix:
+    """T (6·n_nodes × n_q, CSR) with u = T q.
+
+    Columns: first every DOF that is neither fixed nor on a pin-end node, in global order,
+    then one β per pin joint in the order given.
+    """
+    n_dofs = 6 * n_nodes
+    pin_nodes = np.array([j.pin_node for j in pin_joints], dtype=int)
+    yoke_nodes = np.array([j.yoke_node for j in pin_joints], dtype=int)
+    axes = np.array([j.axis for j in pin_joints], dtype=float).reshape(-1, 3)
+    dependent = np.zeros(n_dofs, dtype=bool)
+    dependent[fixed] = True
+    dependent[(6 * pin_nodes[:, None] + np.arange(6)).ravel()] = True
+    column = np.full(n_dofs, -1)
+    independent = np.flatnonzero(~dependent)
+    column[independent] = np.arange(len(independent))
+    beta = len(independent) + np.arange(len(pin_joints))
+
+    # pin-end DOF d follows yoke DOF d (all six), rotations also get axis · β
+    pin_dofs = (6 * pin_nodes[:, None] + np.arange(6)).ravel()
+    yoke_cols = column[(6 * yoke_nodes[:, None] + np.arange(6)).ravel()]
+    rot_rows = (6 * pin_nodes[:, None] + 3 + np.arange(3)).ravel()
+    rows = np.concatenate([independent, pin_dofs, rot_rows])
+    cols = np.concatenate([np.arange(len(independent)), yoke_cols, np.repeat(beta, 3)])
+    vals = np.concatenate([np.ones(len(independent)), np.ones(len(pin_dofs)), axes.ravel()])
+    keep = (cols >= 0) & (vals != 0.0)     # a fixed yoke DOF contributes nothing
+    return sp.coo_matrix((vals[keep], (rows[keep], cols[keep])),
+                         shape=(n_dofs, len(independent) + len(pin_joints))).tocsr()
+
+
+def reduce(matrix: sp.spmatrix, T: sp.csr_matrix) -> sp.csr_matrix:
+    """Tᵀ A T, kept exactly symmetric when A is (both triangles from the same products)."""
+    reduced = (T.T @ matrix @ T).tocsr()
+    return ((reduced + reduced.T) * 0.5).tocsr()
