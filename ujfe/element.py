@@ -74,12 +74,15 @@ def _bending_mass(rhoA: np.ndarray, rhoI: np.ndarray, L: np.ndarray,
 
 
 def local_matrices(L, E, G, rho, A, Iy, Iz, J, kappa_y, kappa_z,
-                   beam: str = "timoshenko") -> tuple[np.ndarray, np.ndarray]:
+                   beam: str = "timoshenko",
+                   rotary_inertia: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """Local stiffness and consistent mass, each (n, 12, 12), for n elements.
 
     All arguments are arrays of shape (n,) in SI units: length L [m], moduli E, G [Pa],
     density rho [kg/m³], area A [m²], second moments Iy, Iz about local y, z [m⁴], torsion
-    constant J [m⁴], shear coefficients kappa_y, kappa_z. ``beam`` selects the theory.
+    constant J [m⁴], shear coefficients kappa_y, kappa_z. ``beam`` selects the theory; both
+    keep the rotary inertia of bending, as the study's mass matrix does, unless
+    ``rotary_inertia`` is False (the classical Euler–Bernoulli beam of textbook formulas).
     """
     if beam not in BEAM_THEORIES:
         raise ValueError(f"beam: one of {', '.join(BEAM_THEORIES)}, got {beam!r}")
@@ -101,8 +104,9 @@ def local_matrices(L, E, G, rho, A, Iy, Iz, J, kappa_y, kappa_z,
     sign = np.outer(XZ_SIGNS, XZ_SIGNS)
     K[:, BENDING_XY[:, None], BENDING_XY] = _bending_stiffness(E * Iz, L, phi_y)
     K[:, BENDING_XZ[:, None], BENDING_XZ] = _bending_stiffness(E * Iy, L, phi_z) * sign
-    M[:, BENDING_XY[:, None], BENDING_XY] = _bending_mass(rho * A, rho * Iz, L, phi_y)
-    M[:, BENDING_XZ[:, None], BENDING_XZ] = _bending_mass(rho * A, rho * Iy, L, phi_z) * sign
+    rotary = 1.0 if rotary_inertia else 0.0
+    M[:, BENDING_XY[:, None], BENDING_XY] = _bending_mass(rho * A, rotary * rho * Iz, L, phi_y)
+    M[:, BENDING_XZ[:, None], BENDING_XZ] = _bending_mass(rho * A, rotary * rho * Iy, L, phi_z) * sign
     return K, M
 
 

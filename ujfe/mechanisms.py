@@ -10,10 +10,9 @@ of that small linear system (6 unknowns per body, entries of order 1 after scali
 the model size), found by SVD with a relative tolerance of 1e-9. The eigen-solution's lowest
 that many modes are reported as zero modes.
 
-Floating-point eigenvalues of those modes are not zero but noise of order 1e-17 times the
-largest K_ii / M_ii (measured on the canonical joint, see ``tests/test_modal.py``), which at
-fine meshes reaches fractions of a hertz; counting them from the kinematics is why no
-frequency threshold has to separate noise from a physical mode.
+Floating-point eigenvalues of those modes are not exactly zero but round-off whose size
+depends on the solver and grows with mesh refinement; counting them from the kinematics means
+no frequency threshold has to separate round-off from a slow physical mode.
 """
 from __future__ import annotations
 
