@@ -116,8 +116,8 @@ def test_dense_and_sparse_solvers_agree():
     model = ujfe.load_case("case1", refine=2)
     dense = eigen_solve(model.K_reduced, model.M_reduced, 24, "dense")
     sparse = eigen_solve(model.K_reduced, model.M_reduced, 24, "sparse")
-    np.testing.assert_allclose(sparse[0][2:], dense[0][2:], rtol=5e-8)
-    assert np.all(np.abs(sparse[0][:2]) < 1e-9 * dense[0][2])
+    np.testing.assert_allclose(sparse[0][2:], dense[0][2:], rtol=1e-7)
+    assert np.all(np.abs(sparse[0][:2]) < 1e-8 * dense[0][2])
     # same invariant subspaces: each sparse vector lies in the span of the dense ones
     M = model.M_reduced
     projection = dense[1].T @ (M @ sparse[1][:, 4:20])

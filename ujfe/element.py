@@ -134,11 +134,10 @@ def local_frames(x0: np.ndarray, x1: np.ndarray, orientation: np.ndarray) -> np.
 def to_global(matrices: np.ndarray, frames: np.ndarray) -> np.ndarray:
     """Λᵀ k Λ for each element: (n, 12, 12) local matrices to the global frame.
 
-    Λ = blockdiag(R, R, R, R) with R = ``frames[e]`` (local = R · global). Done block-wise so
-    no 12×12 Λ is formed.
+    Λ = blockdiag(R, R, R, R) with R = ``frames[e]`` (local = R · global).
     """
     n = matrices.shape[0]
-    blocks = matrices.reshape(n, 4, 3, 4, 3)
-    # each 3×3 block L_ab becomes Rᵀ L_ab R
-    out = np.einsum("eji,eajbk,ekl->eaibl", frames, blocks, frames, optimize=True)
-    return out.reshape(n, 12, 12)
+    big = np.zeros((n, 12, 12))
+    for block in range(4):
+        big[:, 3 * block:3 * block + 3, 3 * block:3 * block + 3] = frames
+    return np.swapaxes(big, 1, 2) @ matrices @ big

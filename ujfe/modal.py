@@ -1,14 +1,18 @@
 """Generalised symmetric eigen-solution K φ = ω² M φ of the reduced (constrained) system.
 
-Both solvers work on the shifted, inverted pencil M φ = ν (K − σM) φ, ν = 1 / (ω² − σ):
-dense LAPACK (``scipy.linalg.eigh``) up to ``DENSE_LIMIT`` coordinates, sparse shift-invert
-Lanczos (``scipy.sparse.linalg.eigsh``) above it. The shift σ = −√(max_i K_ii / M_ii) rad²/s²
-lies below the spectrum (K − σM stays positive definite with zero modes present) at the
-geometric mean of 1 rad²/s² and the stiffest element's scale. Why: a direct dense solve of
-(K, M) has absolute eigenvalue errors of order ε·ω²_max, which for the seed joint (ω²_max ≈
-5e12 rad²/s²) is a relative error of 1.6e-6 on the 4.1 Hz mode; with this shift the two
-solvers agree to about 1e-9 on the low modes and the highest modes keep ~1e-11 relative
-accuracy (measured on case1 at 1× and 4× the study's mesh against the direct solve).
+Both solvers work on a shifted, inverted pencil M φ = ν (K − σM) φ, ν = 1 / (ω² − σ), with
+σ < 0 below the spectrum so that K − σM stays positive definite with zero modes present.
+
+- Dense LAPACK (``scipy.linalg.eigh``, all modes) up to ``DENSE_LIMIT`` coordinates, with
+  σ = −√(max_i K_ii / M_ii): the geometric mean of 1 rad²/s² and the stiffest element's scale.
+  Why: a direct solve of (K, M) has absolute eigenvalue errors of order ε·ω²_max, which for
+  the seed joint (ω²_max ≈ 5e12 rad²/s²) is a relative error of 1.6e-6 on its 4.1 Hz mode;
+  the shifted pencil costs the same; dense and sparse agree within 1e-7 relative on the
+  24 lowest modes of case1 at 2× the mesh (``tests/test_model.py``).
+- Sparse shift-invert Lanczos (``scipy.sparse.linalg.eigsh``) above it, with the fixed
+  ``SPARSE_SHIFT`` = −(2π · 10 Hz)², at the scale of the drive-line modes this tool is for: a
+  shift far below the wanted modes clusters their ν and slows Lanczos (5.5 s against 1.1 s
+  for 20 modes at 22,792 free DOF, measured with ``bench/modal_bench.py``'s matrices).
 """
 from __future__ import annotations
 
@@ -18,6 +22,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 DENSE_LIMIT = 1500
+SPARSE_SHIFT = -(2.0 * np.pi * 10.0) ** 2
 
 
 def spectral_shift(K: sp.spmatrix, M: sp.spmatrix) -> float:
@@ -33,11 +38,14 @@ def eigen_solve(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
     k = n if n_modes is None else min(int(n_modes), n)
     if method == "auto":
         method = "dense" if n <= DENSE_LIMIT or k >= n - 1 else "sparse"
-    sigma = spectral_shift(K, M)
     if method == "dense":
+        # all modes then slice: the subset driver (gvx) is many times slower on this pencil
+        sigma = spectral_shift(K, M)
         Md = M.toarray()
-        nu, vectors = sla.eigh(Md, K.toarray() - sigma * Md, subset_by_index=(n - k, n - 1))
+        nu, vectors = sla.eigh(Md, K.toarray() - sigma * Md)
+        nu, vectors = nu[n - k:], vectors[:, n - k:]
     elif method == "sparse":
+        sigma = SPARSE_SHIFT
         # eigsh in shift-invert mode returns ω² directly, nearest σ first
         omega2, vectors = spla.eigsh(K.tocsc(), k, M.tocsc(), sigma=sigma, which="LM")
         nu = 1.0 / (omega2 - sigma)

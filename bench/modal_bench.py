@@ -1,0 +1,90 @@
+"""Modal benchmark (not a test): prints JSON with wall times and peak memory.
+
+(a) the seed-size model (case1, 220 free DOF): assemble, constrain and solve all modes, beside
+    a bare ``scipy.linalg.eigh`` of the same run's final matrices (median of repeats);
+(b) refined case1 models up to >= 100,000 free DOF: assembly (mesh + element matrices +
+    COO->CSR + constraint transformation + reduction), the 20 lowest modes through
+    ``Model.modal``, and a bare ``scipy.sparse.linalg.eigsh`` (shift-invert, same shift) on the
+    same matrices; each size in a fresh process so its peak RSS is its own.
+
+Run: ``python bench/modal_bench.py [--max-refine 440]``.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import multiprocessing
+import platform
+import resource
+import statistics
+import time
+
+import numpy as np
+import scipy
+import scipy.linalg as sla
+import scipy.sparse.linalg as spla
+
+import ujfe
+from ujfe.modal import SPARSE_SHIFT
+
+
+def _timed(fn):
+    start = time.perf_counter()
+    value = fn()
+    return time.perf_counter() - start, value
+
+
+def seed_size(repeats: int = 30) -> dict:
+    totals, bare = [], []
+    for _ in range(repeats):
+        def full():
+            model = ujfe.load_case("case1")
+            return model, model.modal()
+        t_total, (model, _) = _timed(full)
+        K, M = model.K_reduced.toarray(), model.M_reduced.toarray()
+        t_bare, _ = _timed(lambda: sla.eigh(K, M))
+        totals.append(t_total)
+        bare.append(t_bare)
+    total, eigh = statistics.median(totals), statistics.median(bare)
+    return {"free_dofs": model.free_dofs, "total_s": total, "bare_eigh_s": eigh,
+            "ratio": total / eigh, "target_ratio": 1.5}
+
+
+def _refined(refine: int, queue) -> None:
+    t_assembly, model = _timed(lambda: _assembled(refine))
+    t_modal, result = _timed(lambda: model.modal(20))
+    K, M = model.K_reduced.tocsc(), model.M_reduced.tocsc()
+    t_bare, _ = _timed(lambda: spla.eigsh(K, 20, M, sigma=SPARSE_SHIFT, which="LM"))
+    queue.put({"refine": refine, "free_dofs": model.free_dofs, "assembly_s": t_assembly,
+               "modal_20_s": t_modal, "total_s": t_assembly + t_modal, "bare_eigsh_s": t_bare,
+               "ratio_total_to_bare": (t_assembly + t_modal) / t_bare,
+               "lowest_elastic_hz": float(result.elastic_frequencies_hz[0]),
+               "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024})
+
+
+def _assembled(refine: int) -> ujfe.Model:
+    model = ujfe.load_case("case1", refine=refine)
+    model.K_reduced, model.M_reduced, model.zero_mode_count   # build everything modal() needs
+    return model
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--max-refine", type=int, default=440,
+                        help="largest refinement factor (440 gives about 100,000 free DOF)")
+    args = parser.parse_args()
+    report = {"python": platform.python_version(), "numpy": np.__version__,
+              "scipy": scipy.__version__, "seed": seed_size(), "refined": [],
+              "targets": {"seed_ratio": 1.5, "assembly_100k_s": 2.0, "ratio_100k": 1.3}}
+    context = multiprocessing.get_context("spawn")
+    for refine in sorted({r for r in (4, 20, 100, args.max_refine) if r <= args.max_refine}):
+        queue = context.Queue()
+        process = context.Process(target=_refined, args=(refine, queue))
+        process.start()
+        report["refined"].append(queue.get())
+        process.join()
+    print(json.dumps(report, indent=1))
+
+
+if __name__ == "__main__":
+    main()
