@@ -2,21 +2,19 @@
 import numpy as np
 import pytest
 
-from tests.beams import straight_beam_modes
-from ujfe.element import local_matrices, to_global, local_frames
+from ujfe.element import local_frames, local_matrices, to_global
+from ujfe.references import (CANTILEVER_BETA_L, CLAMPED_END as CLAMPED, FREE_FREE_BETA_L,
+                             PINNED_ENDS, clamped_free_bar_hz, nearest, straight_beam_modes,
+                             timoshenko_pinned_hz)
+from ujfe.references import bending_hz as closed_form_bending_hz
 from ujfe.sections import rectangle, rectangle_torsion_constant, solid_circle
 
 E, NU, RHO, L, D = 2.0e11, 0.3, 7850.0, 1.0, 0.01
 SHAFT = solid_circle(D, NU)
-CLAMPED = [(0, d) for d in range(6)]
-CANTILEVER_BETA_L = np.array([1.875104068711961, 4.694091132974175, 7.854757438237613,
-                              10.995540734875467])
-FREE_FREE_BETA_L = np.array([4.730040744862704, 7.853204624095838, 10.995607838001671,
-                             14.137165491257464])
 
 
 def bending_hz(beta_l, section=SHAFT, length=L):
-    return beta_l**2 / (2 * np.pi * length**2) * np.sqrt(E * section.Iz / (RHO * section.A))
+    return closed_form_bending_hz(beta_l[:4], E, section.Iz, RHO, section.A, length)
 
 
 def hz(omega2):
@@ -46,55 +44,48 @@ def test_free_free_bending_after_six_rigid_modes():
 
 
 def test_rotary_inertia_matches_the_rayleigh_beam():
-    pinned = [(0, 0), (0, 1), (0, 2), (0, 3), (-1, 1), (-1, 2)]
     section, length = solid_circle(0.1, NU), 1.0
-    f = hz(straight_beam_modes(section, E, NU, RHO, length, 60, pinned, "euler-bernoulli"))
+    f = hz(straight_beam_modes(section, E, NU, RHO, length, 60, PINNED_ENDS, "euler-bernoulli"))
     k = np.arange(1, 4) * np.pi / length
     rayleigh = np.sqrt(E * section.Iz * k**4 / (RHO * section.A + RHO * section.Iz * k**2)) / (2 * np.pi)
-    nearest = np.array([f[np.argmin(np.abs(f - r))] for r in rayleigh])
-    np.testing.assert_allclose(nearest, rayleigh, rtol=1e-6)
+    np.testing.assert_allclose(nearest(f, rayleigh), rayleigh, rtol=1e-6)
     assert np.all(rayleigh < 0.999 * k**2 * np.sqrt(E * section.Iz / (RHO * section.A)) / (2 * np.pi))
 
 
 def test_torsional_and_axial_modes_of_a_clamped_free_shaft():
     n_el = 80
     f = classical(SHAFT, L, n_el, CLAMPED)
-    n = np.arange(1, 4)
-    torsion = (2 * n - 1) / (4 * L) * np.sqrt(E / (2 * (1 + NU)) / RHO)
-    axial = (2 * n - 1) / (4 * L) * np.sqrt(E / RHO)
+    torsion = clamped_free_bar_hz(3, E / (2 * (1 + NU)), RHO, L)
+    axial = clamped_free_bar_hz(3, E, RHO, L)
     # linear elements, consistent mass: f_h = f (1 + (kh)²/24 + …), from above
-    kh = (2 * n - 1) * np.pi / 2 / n_el
+    kh = (2 * np.arange(1, 4) - 1) * np.pi / 2 / n_el
     for expected in (torsion, axial):
-        nearest = np.array([f[np.argmin(np.abs(f - e))] for e in expected])
-        np.testing.assert_allclose((nearest / expected - 1) / (kh**2 / 24), 1.0, rtol=0.01)
+        np.testing.assert_allclose((nearest(f, expected) / expected - 1) / (kh**2 / 24), 1.0,
+                                   rtol=0.01)
 
 
 def test_short_thick_beam_matches_timoshenko_frequency_equation():
     """Pinned–pinned, L/d = 5. φ grows as 1/h², so the shear-dominated modes converge as h²:
     compare the Richardson extrapolation of 60 and 120 elements."""
     section, length = solid_circle(0.1, NU), 0.5
-    pinned = [(0, 0), (0, 1), (0, 2), (0, 3), (-1, 1), (-1, 2)]
-    k = np.arange(1, 4) * np.pi / length
-    G, I, A, kappa = E / (2 * (1 + NU)), section.Iz, section.A, section.kappa_y
-    a = RHO**2 * I / (kappa * G)
-    b = -(RHO * A + RHO * I * k**2 * (1 + E / (kappa * G)))
-    c = E * I * k**4
-    exact = np.sqrt((-b - np.sqrt(b * b - 4 * a * c)) / (2 * a)) / (2 * np.pi)
+    exact = timoshenko_pinned_hz(3, E, E / (2 * (1 + NU)), RHO, section, length)
 
     def bending(n):
-        f = hz(straight_beam_modes(section, E, NU, RHO, length, n, pinned, "timoshenko", n_modes=20))
-        return np.array([f[np.argmin(np.abs(f - e))] for e in exact])
+        f = hz(straight_beam_modes(section, E, NU, RHO, length, n, PINNED_ENDS, "timoshenko",
+                                   n_modes=20))
+        return nearest(f, exact)
 
     coarse, fine = bending(60), bending(120)
     order = np.log2(np.abs(coarse - exact) / np.abs(fine - exact))
     np.testing.assert_allclose(fine + (fine - coarse) / 3, exact, rtol=1e-6)
     assert np.all(np.abs(order - 2) < 0.1)
-    euler = k**2 * np.sqrt(E * I / (RHO * A)) / (2 * np.pi)
+    k = np.arange(1, 4) * np.pi / length
+    euler = k**2 * np.sqrt(E * section.Iz / (RHO * section.A)) / (2 * np.pi)
     assert np.all(exact < 0.96 * euler)                     # shear matters here
 
 
 def test_convergence_order_is_four_for_cubic_elements():
-    exact = bending_hz(CANTILEVER_BETA_L[1])
+    exact = bending_hz(CANTILEVER_BETA_L)[1]
     errors = []
     for n in (4, 8, 16):
         f = classical(SHAFT, L, n, CLAMPED)

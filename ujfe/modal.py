@@ -46,8 +46,10 @@ def eigen_solve(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
         nu, vectors = nu[n - k:], vectors[:, n - k:]
     elif method == "sparse":
         sigma = SPARSE_SHIFT
-        # eigsh in shift-invert mode returns ω² directly, nearest σ first
-        omega2, vectors = spla.eigsh(K.tocsc(), k, M.tocsc(), sigma=sigma, which="LM")
+        # eigsh in shift-invert mode returns ω² directly, nearest σ first; a fixed start
+        # vector makes repeated runs bit-identical (the baseline compares at 1e-9)
+        start = np.random.default_rng(0).standard_normal(n)
+        omega2, vectors = spla.eigsh(K.tocsc(), k, M.tocsc(), sigma=sigma, which="LM", v0=start)
         nu = 1.0 / (omega2 - sigma)
     else:
         raise ValueError(f"method: one of auto, dense, sparse, got {method!r}")
