@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
+import numpy as np
 import pandas as pd
 
 STATUSES = ("pass", "fail", "error")
@@ -68,7 +69,12 @@ def checks_frame(checks: list[Check]) -> pd.DataFrame:
     if frame.empty:
         return frame
     rank = frame["status"].map({"error": 0, "fail": 1, "pass": 2})
-    ratio = (frame["error"].astype(float) / frame["tolerance"].replace(0.0, math.nan)).fillna(math.inf)
+    error = frame["error"].astype(float)
+    tolerance = frame["tolerance"].astype(float)
+    # error / tolerance; an exact gate (tolerance 0) met exactly ranks as 0, missed as inf
+    exact = np.where(error > 0, math.inf, 0.0)
+    ratio = pd.Series(np.where(tolerance > 0, error / tolerance.where(tolerance > 0), exact),
+                      index=frame.index).fillna(math.inf)
     return (frame.assign(_rank=rank, _ratio=-ratio)
             .sort_values(["_rank", "_ratio"], kind="stable")
             .drop(columns=["_rank", "_ratio"]).reset_index(drop=True))

@@ -1,0 +1,161 @@
+"""Group ``analytical``: the native element and joint model against closed forms and contracts.
+
+Closed forms from ``ujfe.references`` (Euler–Bernoulli roots, bars, the Timoshenko pinned
+beam) on straight beams built from ujfe's own element, assembly and constraint functions;
+contracts of the joint (220 free DOF, the zero-mode counts, the rigid-body mass, invariance
+under a rigid motion and a change of units, dense against sparse solver).
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pandas as pd
+import scipy.linalg as sla
+
+import ujfe
+from crosscheck.group import GroupOptions, GroupResult
+from crosscheck.records import gate
+from ujfe.assembly import global_matrices
+from ujfe.constraints import constraint_transformation, fixed_dofs, reduce
+from ujfe.geometry import PinJoint
+from ujfe.modal import eigen_solve
+from ujfe.references import (CANTILEVER_BETA_L, CLAMPED_END, FREE_FREE_BETA_L, PINNED_ENDS,
+                             bending_hz, clamped_free_bar_hz, nearest, straight_beam_modes,
+                             timoshenko_pinned_hz)
+from ujfe.sections import Material, solid_circle
+
+GROUP = "analytical"
+E, NU, RHO, LENGTH = 2.0e11, 0.3, 7850.0, 1.0
+G = E / (2 * (1 + NU))
+SHAFT = solid_circle(0.010, NU)
+THICK = solid_circle(0.100, NU)            # L/d = 5 at 0.5 m: shear and rotary inertia matter
+CHECKS = [
+    ("analytical.cantilever.bending.modeN", "clamped–free shaft, Euler–Bernoulli roots βL, modes 1–4"),
+    ("analytical.free_free.bending.modeN", "free–free shaft, Euler–Bernoulli roots, modes 1–4"),
+    ("analytical.torsion.modeN / axial.modeN", "clamped–free bar modes, 1–3"),
+    ("analytical.timoshenko.modeN", "pinned thick beam, Timoshenko frequency equation, 1–3"),
+    ("analytical.convergence_order", "observed order of the cubic element (≈ 4)"),
+    ("analytical.case1.free_dofs", "220 free DOF at the study's discretisation"),
+    ("analytical.caseN.zero_modes.*", "2 clamped, 6 + 2 free–free, 0 both ends clamped"),
+    ("analytical.rigid_mass.*", "rigid-body modes carry Σ ρAL"),
+    ("analytical.invariance.*", "rigid motion, unit system, dense vs sparse"),
+]
+
+
+def _hz(omega2: np.ndarray) -> np.ndarray:
+    return np.sqrt(np.clip(omega2, 0.0, None)) / (2 * np.pi)
+
+
+def _classical(n_elements: int, fixed, n_modes: int) -> np.ndarray:
+    return _hz(straight_beam_modes(SHAFT, E, NU, RHO, LENGTH, n_elements, fixed,
+                                   "euler-bernoulli", n_modes=n_modes, rotary_inertia=False))
+
+
+def beam_rows(result: GroupResult) -> None:
+    """Straight beams against closed forms, with a table of every compared frequency."""
+    records = []
+
+    def compare(family: str, computed, expected, tolerance: float, detail: str) -> None:
+        for mode, (value, exact) in enumerate(zip(computed, expected), start=1):
+            check = gate(f"{GROUP}.{family}.mode{mode}", GROUP, "natural frequency [Hz]",
+                         "closed form", value, exact, tolerance, detail=detail)
+            result.checks.append(check)
+            result.native[check.id] = float(value)
+            records.append({"family": family, "mode": mode, "ujfe_hz": value,
+                            "closed_form_hz": exact, "rel_error": check.error})
+
+    euler = bending_hz(CANTILEVER_BETA_L[:4], E, SHAFT.Iz, RHO, SHAFT.A, LENGTH)
+    compare("cantilever.bending", nearest(_classical(100, CLAMPED_END, 12), euler), euler, 1e-6,
+            "100 Euler–Bernoulli elements, no rotary inertia")
+    free = bending_hz(FREE_FREE_BETA_L[:4], E, SHAFT.Iz, RHO, SHAFT.A, LENGTH)
+    compare("free_free.bending", nearest(_classical(100, [], 20), free), free, 1e-6,
+            "100 elements, after 6 rigid-body modes")
+    bars = _classical(200, CLAMPED_END, 60)
+    for family, modulus in (("torsion", G), ("axial", E)):
+        exact = clamped_free_bar_hz(3, modulus, RHO, LENGTH)
+        compare(family, nearest(bars, exact), exact, 1e-4, "200 linear elements, error (kh)²/24")
+    exact = timoshenko_pinned_hz(3, E, G, RHO, THICK, 0.5)
+    coarse, fine = (nearest(_hz(straight_beam_modes(THICK, E, NU, RHO, 0.5, n, PINNED_ENDS,
+                                                    "timoshenko", n_modes=20)), exact)
+                    for n in (60, 120))
+    compare("timoshenko", fine + (fine - coarse) / 3, exact, 1e-5,
+            "Richardson from 60 and 120 elements (φ ∝ 1/h² makes it h²)")
+    errors = [abs(nearest(_classical(n, CLAMPED_END, 8), euler[1:2])[0] - euler[1]) / euler[1]
+              for n in (4, 8, 16)]
+    order = float(np.mean(np.log2(np.array(errors[:-1]) / np.array(errors[1:]))))
+    result.checks.append(gate(f"{GROUP}.convergence_order", GROUP, "observed order [-]",
+                              "cubic Hermite theory", order, 4.0, 0.2, "abs",
+                              "cantilever mode 2 at 4, 8, 16 elements"))
+    result.tables["analytical_beams"] = pd.DataFrame(records)
+
+
+def _moved_frequencies(mesh, rotation: np.ndarray, shift: np.ndarray, n: int) -> np.ndarray:
+    moved = replace(mesh, nodes=mesh.nodes @ rotation.T + shift, frames=mesh.frames @ rotation.T,
+                    pin_joints=tuple(PinJoint(j.name, j.yoke_node, j.pin_node, rotation @ j.axis)
+                                     for j in mesh.pin_joints))
+    K, M = global_matrices(moved, "timoshenko")
+    T = constraint_transformation(len(moved.nodes), moved.pin_joints, fixed_dofs(moved))
+    return _hz(eigen_solve(reduce(K, T), reduce(M, T), n)[0])
+
+
+def joint_rows(result: GroupResult) -> None:
+    """Contracts of the assembled joint."""
+    add = result.checks.append
+    case1 = ujfe.load_case("case1")
+    add(gate(f"{GROUP}.case1.free_dofs", GROUP, "free DOF", "the study (220)",
+             case1.free_dofs, 220, 0, "abs"))
+    for label, changes, expected in (("clamped", {}, 2), ("free_free", {"input_end": "free"}, 8),
+                                     ("both_clamped", {"output_end": "clamped"}, 0)):
+        for case in ("case1", "case2", "case3", "case4"):
+            model = ujfe.load_case(case, **changes)
+            w2 = model.modal(expected + 1).omega2
+            gap = float(np.max(np.abs(w2[:expected]), initial=0.0) / w2[expected])
+            add(gate(f"{GROUP}.{case}.zero_modes.{label}", GROUP, "zero-frequency modes",
+                     "rigid-body kinematics", model.zero_mode_count, expected, 0, "abs",
+                     f"|ω²| of the zero modes / first elastic ω² = {gap:.1e}"))
+
+    free = ujfe.load_case("case1", input_end="free")
+    mesh = free.mesh
+    total = float(np.sum(mesh.props.rho * mesh.props.A * mesh.lengths))
+    modes = free.modal(8)
+    for axis, name in enumerate("xyz"):
+        u = np.zeros((len(mesh.nodes), 6))
+        u[:, axis] = 1.0
+        q = sla.lstsq(free.T.toarray(), u.ravel())[0]
+        p = modes.vectors.T @ (free.M_reduced @ q)
+        add(gate(f"{GROUP}.rigid_mass.{name}", GROUP, "rigid-body mass [kg]", "Σ ρAL",
+                 float(p @ p), total, 1e-9, detail="translation projected on the 8 zero modes"))
+
+    base = case1.modal(30).elastic_frequencies_hz
+    rotation = sla.expm(np.cross(np.eye(3), np.array([0.3, -1.1, 0.7])))
+    moved = _moved_frequencies(case1.mesh, rotation, np.array([3.0, -2.0, 5.0]), 30)[2:]
+    add(gate(f"{GROUP}.invariance.rigid_motion", GROUP, "max relative change", "invariance",
+             float(np.max(np.abs(moved - base) / base)), 0.0, 1e-7, "abs",
+             "30 modes of case1 after a rotation and translation of the whole model"))
+    p = case1.params
+    lengths = ("input_shaft_length", "output_shaft_length", "cross_pin_length", "yoke_offset",
+               "input_shaft_diameter", "output_shaft_diameter", "cross_pin_diameter",
+               "yoke_width", "yoke_height")
+    mm = replace(p, **{f: getattr(p, f) * 1e3 for f in lengths},
+                 materials={c: Material(m.E * 1e-6, m.density * 1e-12, m.poisson)
+                            for c, m in p.materials.items()})
+    in_mm = ujfe.Model(mm).modal(30).elastic_frequencies_hz
+    add(gate(f"{GROUP}.invariance.unit_system", GROUP, "max relative change", "invariance",
+             float(np.max(np.abs(in_mm - base) / base)), 0.0, 1e-7, "abs",
+             "case1 in mm, tonne, s, N, MPa"))
+    fine = ujfe.load_case("case1", refine=2)
+    dense = eigen_solve(fine.K_reduced, fine.M_reduced, 24, "dense")[0][2:]
+    sparse = eigen_solve(fine.K_reduced, fine.M_reduced, 24, "sparse")[0][2:]
+    add(gate(f"{GROUP}.invariance.dense_vs_sparse", GROUP, "max relative difference",
+             "dense LAPACK", float(np.max(np.abs(sparse - dense) / dense)), 0.0, 1e-7, "abs",
+             "22 elastic modes of case1 at 2× mesh"))
+    for mode, f in enumerate(base, start=3):
+        result.native[f"{GROUP}.case1.mode{mode:02d}"] = float(f)
+
+
+def run(options: GroupOptions) -> GroupResult:
+    result = GroupResult()
+    beam_rows(result)
+    joint_rows(result)
+    return result
