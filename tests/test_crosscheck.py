@@ -1,0 +1,114 @@
+"""The crosscheck driver: report files, baseline regressions, errors, atomic writes."""
+import json
+
+import pytest
+
+from crosscheck import report
+from crosscheck.__main__ import main
+from crosscheck.group import GroupResult
+from crosscheck.records import gate
+
+SCHEMA_KEYS = {"id", "group", "quantity", "reference", "value", "expected", "error",
+               "error_kind", "tolerance", "status", "detail"}
+
+
+def tiny_group(value=1.0):
+    """A real group module's contract with one native quantity, fast enough for tests."""
+    class Module:
+        @staticmethod
+        def run(options):
+            result = GroupResult()
+            result.checks.append(gate("tiny.one", "tiny", "q", "r", value, 1.0, 0.5))
+            result.native["tiny.one"] = value
+            return result
+    return Module
+
+
+@pytest.fixture
+def tiny(monkeypatch):
+    modules = {"tests.tiny": tiny_group()}
+    real = report.importlib.import_module
+    monkeypatch.setattr(report.importlib, "import_module",
+                        lambda name: modules[name] if name in modules else real(name))
+    monkeypatch.setitem(report.GROUPS, "tiny", (("tests.tiny",), "a test group"))
+    return modules
+
+
+def test_report_files_and_schema(tmp_path, capsys):
+    out, base = tmp_path / "out", tmp_path / "base"
+    assert main(["analytical", "--out", str(out), "--baseline", str(base), "--update-baseline"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["passed"] is True
+    assert set(summary["versions"]) >= {"python", "numpy", "scipy", "exudyn", "pin"}
+    assert all(set(c) == SCHEMA_KEYS for c in summary["checks"])
+    assert {c["status"] for c in summary["checks"]} == {"pass"}
+    assert (out / "summary.md").read_text().startswith("# Crosscheck: PASS")
+    assert (out / "checks_analytical.csv").exists() and (out / "analytical_beams.csv").exists()
+    assert json.loads((base / "native.json").read_text())["quantities"]
+
+
+def test_a_moved_native_quantity_fails_with_old_and_new(tmp_path, tiny):
+    out, base = tmp_path / "out", tmp_path / "base"
+    assert main(["tiny", "--out", str(out), "--baseline", str(base), "--update-baseline"]) == 0
+    tiny["tests.tiny"] = tiny_group(1.0 + 1e-6)
+    assert main(["tiny", "--out", str(out), "--baseline", str(base)]) == 1
+    moved = [c for c in json.loads((out / "summary.json").read_text())["checks"]
+             if c["id"] == "baseline.tiny.one"][0]
+    assert (moved["status"], moved["value"], moved["expected"]) == ("fail", 1.0 + 1e-6, 1.0)
+    assert "tiny.one" in (out / "regressions.csv").read_text()
+    assert main(["tiny", "--out", str(out), "--baseline", str(base), "--update-baseline"]) == 0
+
+
+def test_a_group_that_cannot_run_is_an_error_not_a_pass(tmp_path, monkeypatch):
+    def broken(options):
+        raise ModuleNotFoundError("No module named 'pinocchio'")
+    class Module:
+        run = staticmethod(broken)
+    real = report.importlib.import_module
+    monkeypatch.setattr(report.importlib, "import_module",
+                        lambda name: Module if name == "tests.broken" else real(name))
+    monkeypatch.setitem(report.GROUPS, "broken", (("tests.broken",), "a broken group"))
+    out = tmp_path / "out"
+    assert main(["broken", "--out", str(out), "--baseline", str(tmp_path / "none")]) == 1
+    checks = json.loads((out / "summary.json").read_text())["checks"]
+    row = [c for c in checks if c["group"] == "broken"][0]
+    assert row["status"] == "error" and "No module named 'pinocchio'" in row["detail"]
+    assert [c["status"] for c in checks if c["id"] == "baseline.file"] == ["error"]
+
+
+def test_an_interrupted_write_leaves_the_previous_report(tmp_path, tiny):
+    out, base = tmp_path / "out", tmp_path / "base"
+    assert main(["tiny", "--out", str(out), "--baseline", str(base), "--update-baseline"]) == 0
+    before = (out / "summary.json").read_text()
+
+    class Interrupting:
+        def savefig(self, *args, **kwargs):
+            raise KeyboardInterrupt
+
+    class WithFigure:
+        @staticmethod
+        def run(options):
+            result = tiny_group().run(options)
+            result.figures["plot"] = Interrupting()
+            return result
+    tiny["tests.tiny"] = WithFigure
+    with pytest.raises(KeyboardInterrupt):
+        main(["tiny", "--out", str(out), "--baseline", str(base)])
+    assert (out / "summary.json").read_text() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["base", "out"]
+
+
+def test_bad_options_are_one_line_exit_2_and_write_nothing(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["kinematics", "--alpha", "95", "--out", str(out)]) == 2
+    assert capsys.readouterr().err == "alpha: must lie in [0, 90) degrees, got 95\n"
+    assert main(["modal", "--case", "case7", "--out", str(out)]) == 2
+    assert capsys.readouterr().err.startswith("case: one of case1, case2")
+    assert not out.exists()
+
+
+def test_list_names_every_group(capsys):
+    assert main(["list"]) == 0
+    text = capsys.readouterr().out
+    for name in report.GROUPS:
+        assert text.count(f"{name}:") >= 1
