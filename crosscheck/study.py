@@ -85,13 +85,6 @@ def table_4_4(geometry: str) -> tuple[pd.DataFrame, str | None]:
     return frame, failure
 
 
-def translational_direction(shapes: np.ndarray, M_full, n_nodes: int) -> np.ndarray:
-    """Index 0/1/2 (X/Y/Z) of each mode's largest translational kinetic energy."""
-    u = shapes.reshape(6 * n_nodes, -1)
-    energy = (u * (M_full @ u)).reshape(n_nodes, 6, -1).sum(axis=0)
-    return np.argmax(energy[:3], axis=0)
-
-
 def claims(geometry: str) -> list[dict]:
     """C1–C6 on the native model: holds or not, with the numbers that decide it."""
     prefix = GEOMETRIES[geometry]
@@ -116,8 +109,8 @@ def claims(geometry: str) -> list[dict]:
     model = ujfe.load_case(f"{prefix}1")
     modes = model.modal(min(model.free_dofs, 120))
     band = (~modes.is_zero) & (modes.frequencies_hz <= BAND_HZ)
-    direction = translational_direction(modes.shapes[:, :, band], model.M, len(model.mesh.nodes))
-    counts = np.bincount(direction, minlength=3)
+    # each mode's dominant translation: the largest of its ux, uy, uz shares
+    counts = np.bincount(np.argmax(modes.participation[band, :3], axis=1), minlength=3)
     claim("C3", "fewer modes in the axial (X) than the transverse (Y, Z) directions in 0–200 Hz",
           bool(counts[0] < counts[1] and counts[0] < counts[2]),
           f"Case I modes by dominant translation X/Y/Z: {counts[0]}/{counts[1]}/{counts[2]}")

@@ -25,7 +25,8 @@ class ModalResult:
     ``omega2`` [rad²/s²] as solved; ``frequencies_hz`` with the zero modes exactly 0;
     ``vectors`` (free_dofs, n) M-normalised reduced coordinates; ``shapes`` (n_nodes, 6, n)
     the same modes on every node (``ux uy uz rx ry rz``, global frame, m and rad);
-    ``participation`` (n, 6) share of each mode's kinetic energy per DOF direction.
+    ``participation`` (n, 6) share of each DOF direction in the mode's norm Σ M_ii u_i²
+    (the diagonal of the mass matrix as weights: non-negative shares that sum to 1).
     """
     omega2: np.ndarray
     frequencies_hz: np.ndarray
@@ -45,7 +46,7 @@ class ModalResult:
 
     @property
     def dominant(self) -> list[str]:
-        """The DOF direction holding the largest share of each mode's kinetic energy."""
+        """The DOF direction holding the largest share of each mode (see ``participation``)."""
         return [DOF_NAMES[i] for i in np.argmax(self.participation, axis=1)]
 
     @property
@@ -133,8 +134,9 @@ class Model:
         omega2, vectors = eigen_solve(self.K_reduced, self.M_reduced, n_modes, method)
         is_zero = np.arange(len(omega2)) < self.zero_mode_count
         u = self.T @ vectors
-        participation = u * (self.M @ u)
-        participation = participation.reshape(len(self.mesh.nodes), 6, -1).sum(axis=0).T
+        weighted = (self.M.diagonal()[:, None] * u**2).reshape(len(self.mesh.nodes), 6, -1)
+        participation = weighted.sum(axis=0).T
+        participation /= participation.sum(axis=1, keepdims=True)
         return ModalResult(omega2, frequencies_hz(omega2, is_zero), is_zero, vectors,
                            u.reshape(len(self.mesh.nodes), 6, -1), participation,
                            self.free_dofs)
