@@ -1,0 +1,562 @@
+"""Damping, state-space modes, FRFs, dynamic stiffness and Craig–Bampton (ujfe.dynamics).
+
+The systems are built here, not taken from ujfe.Model: spring–mass chains, and a clamped
+shaft–U-joint frame in the layout of REFERENCE.md §2 assembled from ujfe's beam element
+(``ujoint_frame``, also the benchmark's model), split exactly into its shafts and its joint.
+"""
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+import scipy.io
+import scipy.linalg as sla
+import scipy.sparse as sp
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from ujfe import dynamics as dy
+from ujfe.assembly import assemble
+from ujfe.element import local_frames, local_matrices, to_global
+from ujfe.errors import InputError
+from ujfe.modal import eigen_solve
+from ujfe.sections import Material, rectangle, solid_circle
+
+STEEL = Material(2.0e11, 7850.0, 0.3)
+SEED = {"pin_half": 0.5, "offset": 1.0}           # the seed geometry of REFERENCE.md §1
+CANONICAL = {"pin_half": 0.025, "offset": 0.025}  # the compact default joint of §2
+
+
+# ------------------------------------------------------------------------------- systems
+
+def chain(masses, springs, grounded: bool = True):
+    """Spring–mass chain, (M, K) CSR: spring k joins mass k−1 and k (spring 0 to ground)."""
+    m, k = np.asarray(masses, float), np.asarray(springs, float)
+    if not grounded:
+        k = np.concatenate([[0.0], k[1:]])
+    main = k + np.concatenate([k[1:], [0.0]])
+    K = sp.diags([main, -k[1:], -k[1:]], [0, 1, -1], format="csr")
+    return sp.diags(m, format="csr"), K
+
+
+@dataclass
+class Frame:
+    """A clamped shaft–U-joint frame in reduced coordinates (clamp removed, pins released).
+
+    ``parts``: "shaft" and "joint" → (M, K), summing to (M, K); ``boundary``: the 12
+    coordinates of the input shaft's end then the output shaft's start (ux … rz each);
+    ``drive``: ux, uy, uz of the driving shaft's second node.
+    """
+    M: sp.csr_matrix
+    K: sp.csr_matrix
+    parts: dict
+    boundary: np.ndarray
+    drive: np.ndarray
+    n_zero: int = 2          # cross about pin 1, output side about pin 2
+
+
+def ujoint_frame(pin_half: float, offset: float, n_shaft: int = 5, n_yoke: int = 5,
+                 n_pin: int = 4, shaft_length: float = 1.0) -> Frame:
+    """Input shaft along X clamped at its far end, two yokes, a cross of two pins, output shaft.
+
+    Pin 1 along Z and pin 2 along Y, each end a node of its own that shares every coordinate
+    of its yoke tip but the rotation about the pin axis (rz resp. ry): 6·41 − 20 − 6 = 220
+    coordinates with the default element counts. Timoshenko elements, steel, shafts Ø 10 mm,
+    yokes 10 × 10 mm, pins Ø 5 mm.
+    """
+    nodes, table, elements = [], [], []
+    count = itertools.count()
+
+    def node(x, twin=None, free=None):
+        nodes.append(np.asarray(x, float))
+        dofs = np.array([next(count) for _ in range(6)]) if twin is None else table[twin].copy()
+        if twin is not None:
+            dofs[free] = next(count)
+        table.append(dofs)
+        return len(nodes) - 1
+
+    def member(start, end, n, section, part, end_node=None):
+        x0, x1 = nodes[start], np.asarray(end, float)
+        prev = start
+        for k in range(1, n + 1):
+            nxt = end_node if k == n and end_node is not None else node(x0 + (x1 - x0) * k / n)
+            elements.append((prev, nxt, section, part))
+            prev = nxt
+        return prev
+
+    c, e, L = pin_half, offset, shaft_length
+    shaft, yoke, pin = (solid_circle(0.010, STEEL.poisson),
+                        rectangle(0.010, 0.010, STEEL.poisson), solid_circle(0.005, STEEL.poisson))
+    clamp = node([-e - L, 0, 0])
+    in_end = member(clamp, [-e, 0, 0], n_shaft, shaft, "shaft")
+    tips1 = [member(in_end, [0, 0, s * c], n_yoke, yoke, "joint") for s in (-1, 1)]
+    pins1 = [node([0, 0, s * c], twin=t, free=5) for s, t in zip((-1, 1), tips1)]
+    centre = member(pins1[0], [0, 0, 0], n_pin // 2, pin, "joint")
+    member(centre, [0, 0, c], n_pin // 2, pin, "joint", end_node=pins1[1])
+    pins2 = [member(centre, [0, s * c, 0], n_pin // 2, pin, "joint") for s in (-1, 1)]
+    tips2 = [node([0, s * c, 0], twin=p, free=4) for s, p in zip((-1, 1), pins2)]
+    out_start = member(tips2[0], [e, 0, 0], n_yoke, yoke, "joint")
+    member(tips2[1], [e, 0, 0], n_yoke, yoke, "joint", end_node=out_start)
+    member(out_start, [e + L, 0, 0], n_shaft, shaft, "shaft")
+
+    parts, number = assemble_parts(np.array(nodes), np.array(table), elements, table[clamp])
+    M = parts["shaft"][0] + parts["joint"][0]
+    K = parts["shaft"][1] + parts["joint"][1]
+    boundary = number[np.concatenate([table[in_end], table[out_start]])]
+    return Frame(M.tocsr(), K.tocsr(), parts, boundary, number[table[clamp + 1][:3]])
+
+
+def assemble_parts(X, table, elements, held):
+    """Per-part (M, K) CSR over the coordinates not in ``held``, and the coordinate renumbering.
+
+    ``X`` node positions [m]; ``table`` (n_nodes, 6) coordinate numbers of each node (shared
+    numbers join nodes); ``elements`` (node a, node b, Section, part name).
+    """
+    a, b = np.array([el[0] for el in elements]), np.array([el[1] for el in elements])
+    prop = {name: np.array([getattr(el[2], name) for el in elements])
+            for name in ("A", "Iy", "Iz", "J", "kappa_y", "kappa_z")}
+    one = np.ones(len(elements))
+    axis = X[b] - X[a]
+    k_loc, m_loc = local_matrices(np.linalg.norm(axis, axis=1), STEEL.E * one, STEEL.G * one,
+                                  STEEL.density * one, prop["A"], prop["Iy"], prop["Iz"],
+                                  prop["J"], prop["kappa_y"], prop["kappa_z"])
+    along_z = np.abs(axis[:, 2]) > 0.99 * np.linalg.norm(axis, axis=1)
+    frames = local_frames(X[a], X[b], np.where(along_z[:, None], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]))
+    k_el, m_el = to_global(k_loc, frames), to_global(m_loc, frames)
+    dofs = np.hstack([table[a], table[b]])
+    n_all = table.max() + 1
+    keep = np.setdiff1d(np.arange(n_all), held)
+    number = np.full(n_all, -1)
+    number[keep] = np.arange(len(keep))
+    parts = {}
+    for part in sorted({el[3] for el in elements}):
+        sel = np.array([el[3] == part for el in elements])
+        parts[part] = tuple(assemble(x[sel], dofs[sel], n_all)[keep][:, keep].tocsr()
+                            for x in (m_el, k_el))
+    return parts, number
+
+
+def cantilever(n_elements: int, direction=(1.0, 2.0, 2.0), length: float = 1.0):
+    """(M, K) of a clamped Ø 10 mm steel cantilever along ``direction``: in the global frame
+    every one of the six nodal DOFs couples with the others."""
+    d = np.asarray(direction, float) / np.linalg.norm(direction)
+    X = np.linspace(0.0, length, n_elements + 1)[:, None] * d
+    table = np.arange(6 * (n_elements + 1)).reshape(-1, 6)
+    section = solid_circle(0.010, STEEL.poisson)
+    elements = [(k, k + 1, section, "beam") for k in range(n_elements)]
+    parts, _ = assemble_parts(X, table, elements, table[0])
+    return parts["beam"]
+
+
+@dataclass
+class Split:
+    """A frame cut at the joint's interface: each part on its own coordinates."""
+    shaft_dofs: np.ndarray      # frame coordinates of the shafts (interface included)
+    joint_dofs: np.ndarray      # frame coordinates of the joint (interface included)
+    b_shaft: np.ndarray         # the interface, as indices into shaft_dofs
+    b_joint: np.ndarray         # the interface, as indices into joint_dofs
+
+    def shaft(self, A):
+        return A[self.shaft_dofs][:, self.shaft_dofs]
+
+    def joint(self, A):
+        return A[self.joint_dofs][:, self.joint_dofs]
+
+
+def split(frame: Frame) -> Split:
+    def support(part):
+        M, K = frame.parts[part]
+        return np.unique(np.concatenate([M.nonzero()[0], K.nonzero()[0]]))
+    s, j = support("shaft"), support("joint")
+    assert np.array_equal(np.intersect1d(s, j), np.sort(frame.boundary))
+    assert len(s) + len(j) - len(frame.boundary) == frame.M.shape[0]
+    return Split(s, j, np.searchsorted(s, frame.boundary), np.searchsorted(j, frame.boundary))
+
+
+def eigh_modes(M, K, n_zero: int = 0):
+    """ω [rad/s] (the n_zero lowest set to 0) and M-normalised Φ from scipy.linalg.eigh."""
+    w2, Phi = sla.eigh(K.toarray(), M.toarray())
+    omega = np.sqrt(np.clip(w2, 0.0, None))
+    omega[:n_zero] = 0.0
+    return omega, Phi
+
+
+def frf_error(H, H_ref) -> float:
+    """max over frequency of ‖H − H_ref‖ / ‖H_ref‖ (Frobenius over the DOF pairs): the
+    cross terms that vanish by symmetry carry no relative digits of their own."""
+    return float(np.max(np.linalg.norm(H - H_ref, axis=(1, 2))
+                        / np.linalg.norm(H_ref, axis=(1, 2))))
+
+
+@pytest.fixture(scope="module")
+def seed():
+    return ujoint_frame(**SEED)
+
+
+@pytest.fixture(scope="module")
+def small_seed():
+    return ujoint_frame(**SEED, n_shaft=2, n_yoke=1, n_pin=2)
+
+
+# ------------------------------------------------------------------------------- damping
+
+def test_rayleigh_coefficients_give_the_ratio_at_both_frequencies():
+    a, b = dy.rayleigh_coefficients(3.0, 150.0, 0.02)
+    for f in (3.0, 150.0):
+        w = 2 * np.pi * f
+        assert a / (2 * w) + b * w / 2 == pytest.approx(0.02, rel=1e-14)
+    w = 2 * np.pi * 20.0
+    assert a / (2 * w) + b * w / 2 < 0.02
+
+
+def test_rayleigh_damping_is_a_M_plus_b_K(seed):
+    C = dy.rayleigh_damping(seed.M, seed.K, 0.3, 2e-5)
+    assert sp.isspmatrix_csr(C)
+    assert abs(C - 0.3 * seed.M - 2e-5 * seed.K).max() == 0.0
+
+
+def test_modal_damping_is_diagonal_in_the_modes_and_spares_zero_modes(small_seed):
+    omega, Phi = eigh_modes(small_seed.M, small_seed.K, small_seed.n_zero)
+    C = dy.modal_damping(small_seed.M, omega, Phi, 0.03)
+    modal = Phi.T @ C @ Phi
+    scale = np.abs(modal).max()
+    assert np.abs(modal - np.diag(2 * 0.03 * omega)).max() <= 1e-12 * scale
+    assert np.abs(C @ Phi[:, :2]).max() <= 1e-12 * np.abs(C).max()
+
+
+# --------------------------------------------------------------------- state-space modes
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.tuples(st.floats(0.2, 5.0), st.floats(0.2, 5.0)), min_size=2, max_size=12))
+def test_state_space_undamped_equals_real_modes_on_random_chains(pairs):
+    M, K = chain(*zip(*pairs))
+    cm = dy.state_space_modes(M, K)
+    omega = np.sqrt(sla.eigh(K.toarray(), M.toarray(), eigvals_only=True))
+    assert len(cm.eigenvalues) == len(omega)
+    np.testing.assert_allclose(cm.damped_hz, omega / (2 * np.pi), rtol=1e-10)
+    assert np.abs(cm.zeta).max() < 1e-12
+
+
+@pytest.mark.parametrize("n_elements", [1, 2, 3])
+def test_state_space_undamped_equals_real_modes_on_a_cantilever(n_elements):
+    M, K = cantilever(n_elements)
+    cm = dy.state_space_modes(M, K)
+    omega = np.sqrt(sla.eigh(K.toarray(), M.toarray(), eigvals_only=True))
+    assert len(cm.eigenvalues) == M.shape[0]
+    np.testing.assert_allclose(cm.damped_hz, omega / (2 * np.pi), rtol=1e-10)
+
+
+def test_state_space_undamped_equals_real_modes_on_a_ujoint_frame(small_seed):
+    """The 64-coordinate frame with its two mechanisms. 1e-8, not 1e-10: both solvers sit at
+    the floor these matrices allow — eigh alone is 2e-10 off an extended-precision Rayleigh
+    quotient of its own vectors on the lowest modes (docs/dynamics.md, "Accuracy")."""
+    M, K, nz = small_seed.M, small_seed.K, small_seed.n_zero
+    cm = dy.state_space_modes(M, K, n_zero=nz)
+    omega, Phi = eigh_modes(M, K, nz)
+    assert len(cm.eigenvalues) == M.shape[0]
+    assert np.all(cm.eigenvalues[:nz] == 0.0)
+    np.testing.assert_allclose(cm.damped_hz[nz:], omega[nz:] / (2 * np.pi), rtol=1e-8)
+    # each shape lies in its real mode's eigenspace (a degenerate Y/Z pair's is a plane)
+    overlap = np.abs(Phi.T @ (M @ cm.shapes)) ** 2
+    for r in range(len(omega)):
+        near = np.abs(omega - omega[r]) <= 1e-6 * max(omega[r], omega[nz])
+        assert np.sum(overlap[near, r]) == pytest.approx(1.0, abs=1e-8)
+
+
+def test_state_space_free_chain_reports_its_rigid_mode_once():
+    M, K = chain([1.0, 2.0, 1.5, 0.7], [0.0, 3.0, 1.0, 2.0], grounded=False)
+    cm = dy.state_space_modes(M, K, n_zero=1)
+    omega = np.sqrt(np.clip(sla.eigh(K.toarray(), M.toarray(), eigvals_only=True), 0, None))
+    assert len(cm.eigenvalues) == 4 and cm.eigenvalues[0] == 0.0
+    np.testing.assert_allclose(cm.shapes[:, 0].real, 1 / np.sqrt(5.2), rtol=1e-12)
+    np.testing.assert_allclose(cm.damped_hz[1:], omega[1:] / (2 * np.pi), rtol=1e-10)
+    np.testing.assert_array_equal(cm.mechanism_decay, [0.0])
+
+
+def test_state_space_modal_damping_gives_the_ratios_back():
+    M, K = chain([1.0, 2.0, 1.5, 0.7, 1.2, 0.9], [0.0, 3.0, 1.0, 2.0, 2.5, 1.5], grounded=False)
+    nz = 1
+    omega, Phi = eigh_modes(M, K, nz)
+    zeta = np.linspace(0.005, 0.05, len(omega))
+    cm = dy.state_space_modes(M, K, dy.modal_damping(M, omega, Phi, zeta), n_zero=nz)
+    assert len(cm.eigenvalues) == len(omega)
+    np.testing.assert_allclose(cm.zeta[nz:], zeta[nz:], rtol=1e-10)
+    np.testing.assert_allclose(cm.undamped_hz[nz:], omega[nz:] / (2 * np.pi), rtol=1e-10)
+    np.testing.assert_allclose(cm.damped_hz[nz:],
+                               omega[nz:] * np.sqrt(1 - zeta[nz:] ** 2) / (2 * np.pi), rtol=1e-10)
+    np.testing.assert_allclose(cm.mechanism_decay, 0.0, atol=1e-14)
+    np.testing.assert_array_equal(cm.eigenvalues[:nz], 0.0)
+
+
+def test_state_space_modes_solve_the_quadratic_eigenproblem(small_seed):
+    """With Rayleigh damping: (λ² M + λ C + K) x = 0 for every mode, ζ_r = a/2ω + bω/2, the
+    high modes overdamped (two real roots each), the mechanisms stopped at rate a."""
+    M, K, nz = small_seed.M, small_seed.K, small_seed.n_zero
+    a, b = dy.rayleigh_coefficients(1.0, 100.0, 0.01)
+    C = dy.rayleigh_damping(M, K, a, b)
+    cm = dy.state_space_modes(M, K, C, n_zero=nz)
+    lam, X = cm.eigenvalues, cm.shapes
+    Md, Cd, Kd = M.toarray(), C.toarray(), K.toarray()
+    residual = np.linalg.norm(Md @ X * lam**2 + Cd @ X * lam + Kd @ X, axis=0)
+    scale = (np.abs(lam) ** 2 * np.linalg.norm(Md, 2) + np.abs(lam) * np.linalg.norm(Cd, 2)
+             + np.linalg.norm(Kd, 2)) * np.linalg.norm(X, axis=0)
+    assert np.max(residual / scale) < 1e-13
+    np.testing.assert_allclose(np.einsum("ir,ir->r", X.conj(), Md @ X).real, 1.0, rtol=1e-12)
+    omega = eigh_modes(M, K, nz)[0][nz:]
+    zeta = a / (2 * omega) + b * omega / 2
+    under = zeta < 1
+    osc = cm.eigenvalues.imag > 0
+    np.testing.assert_allclose(cm.zeta[osc], zeta[under], rtol=1e-9)
+    real = (cm.eigenvalues.imag == 0) & (cm.eigenvalues != 0)
+    assert real.sum() == 2 * (~under).sum()
+    # the two real roots of an overdamped mode multiply to ω² and add to −2ζω
+    roots = np.sort(cm.eigenvalues[real].real)
+    np.testing.assert_allclose(np.sort(np.concatenate(
+        [-zeta[~under] * omega[~under] + s * omega[~under] * np.sqrt(zeta[~under] ** 2 - 1)
+         for s in (-1, 1)])), roots, rtol=1e-8)
+    np.testing.assert_allclose(cm.mechanism_decay, a, rtol=1e-9)
+
+
+def test_state_space_rejects_damping_that_couples_the_mechanisms():
+    M, K = chain([1.0, 2.0, 1.5], [0.0, 3.0, 1.0], grounded=False)
+    C = sp.diags([0.0, 0.4, 0.0], format="csr")      # a dashpot to ground on one mass
+    with pytest.raises(InputError, match="damping"):
+        dy.state_space_modes(M, K, C, n_zero=1)
+
+
+# ------------------------------------------------------------------------------------ FRFs
+
+def test_default_band_is_the_studys():
+    np.testing.assert_array_equal(dy.frequency_grid(), np.linspace(0.0, 200.0, 1000))
+    H = dy.frf_modal(np.array([10.0]), np.array([[1.0]]), [0], [0])
+    assert H.shape == (1000, 1, 1)
+
+
+def test_frf_single_dof_is_the_closed_form():
+    m, k, zeta = 2.0, 800.0, 0.02
+    w0 = np.sqrt(k / m)
+    f = np.linspace(0.0, 10.0, 201)
+    W = 2 * np.pi * f
+    exact = 1.0 / (k - m * W**2 + 2j * zeta * w0 * m * W)
+    H = dy.frf_modal(np.array([w0]), np.array([[1 / np.sqrt(m)]]), [0], [0], f, zeta)
+    np.testing.assert_allclose(H[:, 0, 0], exact, rtol=1e-13)
+    Hd = dy.frf_direct(np.array([[m]]), np.array([[k]]), np.array([[2 * zeta * w0 * m]]), [0], [0],
+                       f)
+    np.testing.assert_allclose(Hd[:, 0, 0], exact, rtol=1e-13)
+
+
+def test_frf_modal_equals_direct_with_rayleigh_damping():
+    rng = np.random.default_rng(7)
+    M, K = chain(rng.uniform(0.5, 2.0, 30), rng.uniform(1e3, 5e3, 30))
+    a, b = 0.8, 1e-4
+    omega, Phi = eigh_modes(M, K)
+    f = dy.frequency_grid(0.0, 40.0, 800)
+    dofs = [0, 11, 29]
+    Hm = dy.frf_modal(omega, Phi, dofs, dofs, f, a / (2 * omega) + b * omega / 2)
+    Hd = dy.frf_direct(M, K, dy.rayleigh_damping(M, K, a, b), dofs, dofs, f)
+    assert frf_error(Hm, Hd) < 1e-6
+    np.testing.assert_allclose(Hm, np.swapaxes(Hm, 1, 2), rtol=1e-12)   # reciprocity
+
+
+def test_frf_modal_equals_direct_on_the_seed_frame_with_mechanisms(seed):
+    """All 220 modes, the two zero modes included, against the direct solve with the (dense)
+    modal damping matrix, on a grid and at every resonance below 200 Hz (where the FRF is
+    most sensitive); f = 0 is left out: Z(0) = K is singular there. Modes from the project's
+    eigen_solve: 5e-8 here, against 2.6e-7 with a plain eigh (its shifted pencil resolves the
+    low modes better)."""
+    w2, Phi = eigen_solve(seed.K, seed.M)
+    omega = np.sqrt(np.clip(w2, 0.0, None))
+    omega[:seed.n_zero] = 0.0
+    f_n = omega / (2 * np.pi)
+    f = np.sort(np.concatenate([f_n[(f_n > 0) & (f_n < 200)], dy.frequency_grid(0, 200, 201)[1:]]))
+    C = dy.modal_damping(seed.M, omega, Phi)
+    Hm = dy.frf_modal(omega, Phi, seed.drive, seed.drive, f)
+    Hd = dy.frf_direct(seed.M, seed.K, C, seed.drive, seed.drive, f)
+    assert frf_error(Hm, Hd) < 1e-6
+
+
+def test_frf_modal_at_zero_frequency_is_the_elastic_compliance():
+    M, K = chain([1.0, 2.0, 1.5, 0.7], [0.0, 3.0, 1.0, 2.0], grounded=False)
+    omega, Phi = eigh_modes(M, K, 1)
+    f = np.array([0.0, 1e-3, 0.05])
+    H = dy.frf_modal(omega, Phi, [0, 3], [0, 3], f, 0.0)
+    assert np.all(np.isfinite(H))
+    W = 2 * np.pi * f[:, None, None]
+    elastic = np.einsum("ir,jr,fr->fij", Phi[[0, 3], 1:], Phi[[0, 3], 1:],
+                        1 / (omega[1:] ** 2 - W[:, 0] ** 2))
+    np.testing.assert_allclose(H[0], elastic[0], rtol=1e-12)
+    # above 0 the rigid term −1/(m_total Ω²) of the free chain (5.2 kg) joins in
+    np.testing.assert_allclose(H[1:], elastic[1:] - 1 / (5.2 * W[1:] ** 2), rtol=1e-12)
+
+
+# ----------------------------------------------------------------------- dynamic stiffness
+
+def test_dynamic_stiffness_condenses_exactly(seed):
+    """D is complex symmetric; the joint loaded on its interface alone moves there as D⁻¹;
+    D(0) is the Guyan stiffness, the boundary block of the Craig–Bampton K."""
+    cut = split(seed)
+    M, K = cut.joint(seed.parts["joint"][0]), cut.joint(seed.parts["joint"][1])
+    a, b = dy.rayleigh_coefficients(5.0, 150.0)
+    C = dy.rayleigh_damping(M, K, a, b)
+    f = [0.0, 37.0, 180.0]
+    D = dy.dynamic_stiffness(M, K, C, cut.b_joint, f)
+    assert D.shape == (3, 12, 12)
+    np.testing.assert_allclose(D, np.swapaxes(D, 1, 2), rtol=0, atol=1e-9 * np.abs(D).max())
+    H = dy.frf_direct(M, K, C, cut.b_joint, cut.b_joint, f[1:])
+    for k in (1, 2):
+        np.testing.assert_allclose(H[k - 1] @ D[k], np.eye(12), atol=1e-9)
+    cb = dy.craig_bampton(M, K, cut.b_joint, 0)
+    # Guyan = K_bb − K_bi K_ii⁻¹ K_ib cancels the large K_bb: compare on K_bb's scale
+    scale = np.abs(K[cut.b_joint][:, cut.b_joint]).max()
+    np.testing.assert_allclose(D[0].real, cb.K, rtol=0, atol=1e-14 * scale)
+    assert np.abs(D[0].imag).max() == 0.0
+
+
+def test_craig_bampton_with_every_mode_is_exact(small_seed):
+    """A similarity transformation: the same eigenvalues (to the 1e-8 floor of this frame,
+    see the state-space test) and the same dynamic stiffness."""
+    cut = split(small_seed)
+    M, K = (cut.joint(x) for x in small_seed.parts["joint"])
+    n_i = M.shape[0] - 12
+    cb = dy.craig_bampton(M, K, cut.b_joint, n_i)
+    full = sla.eigh(K.toarray(), M.toarray(), eigvals_only=True)
+    red = sla.eigh(cb.K, cb.M, eigvals_only=True)
+    # the free joint's 3 bodies × 6 − 2 pins × 5 = 8 rigid motions: ω² of order eps · ω²_max
+    rigid = np.abs(full) < 1e-14 * full[-1]
+    assert rigid.sum() == 8
+    np.testing.assert_allclose(red[~rigid], full[~rigid], rtol=1e-8)
+    np.testing.assert_allclose(red[rigid], 0.0, atol=1e-14 * full[-1])
+    # its dynamic stiffness, η condensed out, is the substructure's
+    f = [11.0, 140.0]
+    D_cb = dy.dynamic_stiffness(cb.M, cb.K, None, np.arange(12), f)
+    D = dy.dynamic_stiffness(M, K, None, cut.b_joint, f)
+    np.testing.assert_allclose(D_cb, D, rtol=0, atol=1e-9 * np.abs(D).max())
+    # T maps the generalised coordinates back: K_cb = Tᵀ K T, the modal block diag(ω²)
+    np.testing.assert_allclose(cb.T.T @ (K @ cb.T), cb.K, rtol=0, atol=1e-9 * np.abs(cb.K).max())
+    np.testing.assert_allclose(cb.M[12:, 12:], np.eye(n_i), atol=1e-10)
+    np.testing.assert_allclose(np.diag(cb.K)[12:], (2 * np.pi * cb.fixed_interface_hz) ** 2,
+                               rtol=1e-12)
+
+
+# -------------------------------------------------------------------------------- coupling
+
+def test_shafts_through_the_dynamic_stiffness_reproduce_the_full_frf(seed):
+    cut = split(seed)
+    a, b = dy.rayleigh_coefficients(5.0, 150.0)
+    f = dy.frequency_grid(0.0, 200.0, 401)[1:]
+    (Ms, Ks), (Mj, Kj) = seed.parts["shaft"], seed.parts["joint"]
+    Mj, Kj = cut.joint(Mj), cut.joint(Kj)
+    D = dy.dynamic_stiffness(Mj, Kj, dy.rayleigh_damping(Mj, Kj, a, b), cut.b_joint, f)
+    Ms, Ks = cut.shaft(Ms), cut.shaft(Ks)
+    drive = np.searchsorted(cut.shaft_dofs, seed.drive)
+    H = dy.frf_coupled(Ms, Ks, dy.rayleigh_damping(Ms, Ks, a, b), cut.b_shaft, D, drive, drive, f)
+    H_full = dy.frf_direct(seed.M, seed.K, dy.rayleigh_damping(seed.M, seed.K, a, b),
+                           seed.drive, seed.drive, f)
+    assert frf_error(H, H_full) < 1e-8
+
+
+def _coupled_frequencies(frame, n_modes):
+    cut = split(frame)
+    cb = dy.craig_bampton(*(cut.joint(x) for x in frame.parts["joint"]), cut.b_joint, n_modes)
+    Mc, Kc = dy.couple_superelement(*(cut.shaft(x) for x in frame.parts["shaft"]), cut.b_shaft, cb)
+    assert Mc.shape[0] == len(cut.shaft_dofs) + n_modes
+    w2 = sla.eigh(Kc.toarray(), Mc.toarray(), eigvals_only=True)
+    return np.sqrt(np.clip(w2, 0, None)) / (2 * np.pi), cb
+
+
+def _full_frequencies(frame):
+    return eigh_modes(frame.M, frame.K, frame.n_zero)[0] / (2 * np.pi)
+
+
+def test_shafts_plus_full_superelement_have_the_full_spectrum(small_seed):
+    f_full = _full_frequencies(small_seed)
+    f_cb, _ = _coupled_frequencies(small_seed, len(split(small_seed).joint_dofs) - 12)
+    nz = small_seed.n_zero
+    np.testing.assert_allclose(f_cb[nz:], f_full[nz:], rtol=1e-8)
+
+
+def test_seed_superelement_needs_55_fixed_interface_modes(seed):
+    """Below 200 Hz the seed joint has 33 fixed-interface modes of its own; within 0.1 % takes
+    55 (up to 387 Hz), 50 are 0.37 % off."""
+    f_full = _full_frequencies(seed)
+    band = np.flatnonzero(f_full < 200.0)[seed.n_zero:]
+    errors = {}
+    for n in (50, 55):
+        f_cb, cb = _coupled_frequencies(seed, n)
+        errors[n] = np.max(np.abs(f_cb[band] - f_full[band]) / f_full[band])
+    assert errors[55] < 1e-3 < errors[50]
+    assert 300.0 < cb.fixed_interface_hz[-1] < 400.0
+
+
+def test_compact_joint_is_quasi_static_below_200_hz():
+    """The canonical 50 mm joint's first fixed-interface mode is above 5 kHz, so the Guyan
+    superelement (no modes) already gives every frequency below 200 Hz within 0.01 %."""
+    frame = ujoint_frame(**CANONICAL)
+    f_full = _full_frequencies(frame)
+    band = np.flatnonzero(f_full < 200.0)[frame.n_zero:]
+    f_cb, _ = _coupled_frequencies(frame, 0)
+    assert np.max(np.abs(f_cb[band] - f_full[band]) / f_full[band]) < 1e-4
+    _, cb = _coupled_frequencies(frame, 1)
+    assert cb.fixed_interface_hz[0] > 5000.0
+
+
+# ---------------------------------------------------------------------------------- export
+
+LABELS = [f"{node}.{d}" for node in ("input_shaft_end", "output_shaft_start")
+          for d in ("ux", "uy", "uz", "rx", "ry", "rz")]
+
+
+def test_export_superelement_round_trips(small_seed, tmp_path):
+    cut = split(small_seed)
+    cb = dy.craig_bampton(*(cut.joint(x) for x in small_seed.parts["joint"]), cut.b_joint, 5)
+    paths = dy.export_superelement(tmp_path, cb, LABELS)
+    assert sorted(p.name for p in paths) == sorted(
+        ["superelement.npz", "superelement_M.mtx", "superelement_K.mtx", "superelement_T.mtx",
+         "superelement_dofs.txt"])
+    data = np.load(tmp_path / "superelement.npz")
+    for key in ("M", "K", "T", "boundary", "interior", "fixed_interface_hz"):
+        np.testing.assert_array_equal(data[key], getattr(cb, key))
+    labels = LABELS + ["eta001", "eta002", "eta003", "eta004", "eta005"]
+    assert data["dof_labels"].tolist() == labels
+    assert (tmp_path / "superelement_dofs.txt").read_text().split() == labels
+    for name in "MKT":
+        np.testing.assert_array_equal(scipy.io.mmread(tmp_path / f"superelement_{name}.mtx"),
+                                      getattr(cb, name))
+
+
+def test_export_dynamic_stiffness_round_trips(small_seed, tmp_path):
+    cut = split(small_seed)
+    M, K = (cut.joint(x) for x in small_seed.parts["joint"])
+    f = [10.0, 20.0, 30.5]
+    D = dy.dynamic_stiffness(M, K, dy.rayleigh_damping(M, K, 0.5, 1e-5), cut.b_joint, f)
+    dy.export_dynamic_stiffness(tmp_path, f, D, LABELS)
+    data = np.load(tmp_path / "dynstiff.npz")
+    np.testing.assert_array_equal(data["D"], D)
+    np.testing.assert_array_equal(data["freqs_hz"], f)
+    assert data["dof_labels"].tolist() == LABELS
+    for k in range(3):
+        path = tmp_path / f"dynstiff_{k:04d}.mtx"
+        np.testing.assert_array_equal(scipy.io.mmread(path), D[k])
+        assert f"f = {f[k]:.17g} Hz" in path.read_text()
+    with pytest.raises(InputError, match="labels"):
+        dy.export_dynamic_stiffness(tmp_path / "bad", f, D, LABELS[:-1] + LABELS[:1])
+    assert not (tmp_path / "bad").exists()
+
+
+# ------------------------------------------------------------------------------ bad input
+
+@pytest.mark.parametrize("call, field", [
+    (lambda M, K: dy.frf_modal(np.ones(3), np.eye(3), [0], [0], [1.0], -0.01), "damping"),
+    (lambda M, K: dy.frf_direct(M, K, None, [3], [0], [1.0]), "response"),
+    (lambda M, K: dy.frf_direct(M, K, None, [0], [0], [-1.0]), "freqs_hz"),
+    (lambda M, K: dy.frequency_grid(10.0, 10.0), "fmax"),
+    (lambda M, K: dy.craig_bampton(M, K, [0], 3), "modes"),
+    (lambda M, K: dy.dynamic_stiffness(M, K, None, [0, 0], [1.0]), "boundary"),
+    (lambda M, K: dy.state_space_modes(M, K, n_zero=3), "n_zero"),
+])
+def test_bad_arguments_name_the_argument(call, field):
+    M, K = chain([1.0, 1.0, 1.0], [1.0, 1.0, 1.0])
+    with pytest.raises(InputError, match=f"^{field}:"):
+        call(M, K)
