@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +20,7 @@ from ujfe.element import BEAM_THEORIES
 from ujfe.errors import InputError
 from ujfe.export import export_json, export_mtx, write_atomically
 from ujfe.geometry import SUPPORT_KINDS
+from ujfe.sweep import frequency_matrix, frequency_sweep, psi_range, sweep_figure
 
 SEED_CASES = ("case1", "case2", "case3", "case4")
 CASES_BAND_HZ = 100.0
@@ -104,6 +106,39 @@ def cmd_export(args) -> None:
             print(path)
 
 
+def cmd_sweep(args) -> None:
+    """Frequencies against ψ: DIR/sweep.csv and DIR/sweep.png with --out, else the table."""
+    if args.out is not None and Path(args.out).exists() and not Path(args.out).is_dir():
+        raise InputError(f"out: a directory for sweep.csv and sweep.png, got {args.out!r}")
+    table = frequency_sweep(args.case, psi_range(args.psi), args.alpha, args.modes, beam=args.beam)
+    if args.out is None:
+        counts = ", ".join(map(str, sorted(table["zero_modes"].unique())))
+        print(f"{case_name(args.case)}: alpha {table['alpha_deg'].iloc[0]:g} deg, "
+              f"{table['psi_deg'].nunique()} input angles, zero-frequency modes {counts}; "
+              f"elastic frequencies [Hz], beam {args.beam}")
+        print(frequency_matrix(table).to_string(float_format=lambda v: f"{v:.6g}"))
+        return
+    figure = sweep_figure(table)
+    for name, write in (("sweep.csv", lambda tmp: table.to_csv(tmp, index=False)),
+                        ("sweep.png", lambda tmp: figure.savefig(tmp, format="png", dpi=110))):
+        write_atomically(Path(args.out) / name, write)
+        print(Path(args.out) / name)
+
+
+def _add_sweep_parser(sub) -> None:
+    p = sub.add_parser("sweep", help="natural frequencies against the input angle ψ at one α")
+    p.add_argument("case", help="a TOML case file or a built-in name (case1 … case4, seed1 …)")
+    p.add_argument("--beam", choices=BEAM_THEORIES, default="timoshenko")
+    p.add_argument("--alpha", type=float, default=None, metavar="DEG",
+                   help="shaft inclination α [deg], in [0, 90) (default: the case's, 0)")
+    p.add_argument("--psi", default="0:180:5", metavar="START:STOP:STEP",
+                   help="input angles ψ [deg], STOP included (default 0:180:5; "
+                        "negative START as --psi=-90:90:5)")
+    p.add_argument("--modes", type=int, default=10, help="elastic modes per angle (default 10)")
+    p.add_argument("--out", metavar="DIR", help="write DIR/sweep.csv and DIR/sweep.png")
+    p.set_defaults(run=cmd_sweep)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(prog="python -m ujfe", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
@@ -125,10 +160,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--format", choices=("json", "mtx"), required=True)
     p.add_argument("--out", default=".", help="directory (default .)")
     p.set_defaults(run=cmd_export)
+    _add_sweep_parser(sub)
     return parser
 
 
+def _one_line_warning(message, category, filename, lineno, line=None) -> str:
+    return f"warning: {message}\n"
+
+
 def main(argv: list[str] | None = None) -> int:
+    warnings.formatwarning = _one_line_warning
     args = build_parser().parse_args(argv)
     try:
         args.run(args)
