@@ -220,6 +220,24 @@ def _dynamic(Ms, Ks, Cs, w: float):
     return (Ks - w * w * Ms + 1j * w * Cs).tocsc()
 
 
+def _extended(Ms, Ks, Cs, w: float):
+    """Z(ω) of the same double-precision M, K, C, formed in extended precision (CSR)."""
+    ld = np.clongdouble
+    return (Ks.astype(ld) - ld(w * w) * Ms.astype(ld) + ld(1j * w) * Cs.astype(ld)).tocsr()
+
+
+def _solve(Ms, Ks, Cs, w: float, F: np.ndarray) -> np.ndarray:
+    """Z(ω)⁻¹ F by sparse LU plus one step of iterative refinement whose residual is formed in
+    extended precision. Why: near the first resonances of the compact joint Z is ill-conditioned
+    (the stiff 7 mm pin elements beside 1 m shafts); the plain LU solution of case1 differed
+    from the same system solved another way by 2.5e-8 relative at the peaks, the refined one
+    by 1.4e-9 (``crosscheck.frf``'s coupling gate, measured)."""
+    lu = spla.splu(_dynamic(Ms, Ks, Cs, w))
+    x = lu.solve(np.asarray(F, complex))
+    residual = F.astype(np.clongdouble) - _extended(Ms, Ks, Cs, w) @ x.astype(np.clongdouble)
+    return x + lu.solve(np.asarray(residual, complex))
+
+
 def frf_direct(M, K, C, response, excitation, freqs_hz=None) -> np.ndarray:
     """Receptance by solving (K + iΩC − Ω²M) x = F at every frequency, H (n_f, n_resp, n_exc).
 
@@ -244,7 +262,7 @@ def frf_direct(M, K, C, response, excitation, freqs_hz=None) -> np.ndarray:
         if dense:
             H[k] = np.linalg.solve(Ks - w * w * Ms + 1j * w * Cs, F)[r]
         else:
-            H[k] = spla.splu(_dynamic(Ms, Ks, Cs, w)).solve(F)[r]
+            H[k] = _solve(Ms, Ks, Cs, w, F)[r]
     return H
 
 
@@ -274,10 +292,11 @@ def dynamic_stiffness(M, K, C, boundary, freqs_hz=None) -> np.ndarray:
     D = np.empty((len(f), len(b), len(b)), complex)
     for k, fk in enumerate(f):
         w = 2 * np.pi * fk
-        Zbi = (Kbi - w * w * Mbi + 1j * w * Cbi).toarray()
-        Zii = _dynamic(Mii, Kii, Cii, w)
-        Zbb = (Kbb - w * w * Mbb + 1j * w * Cbb).toarray()
-        D[k] = Zbb - Zbi @ spla.splu(Zii).solve(Zbi.T.copy())   # Z_ib = Z_biᵀ (symmetric Z)
+        Zbi = _extended(Mbi, Kbi, Cbi, w).toarray()
+        Zbb = _extended(Mbb, Kbb, Cbb, w).toarray()
+        X = _solve(Mii, Kii, Cii, w, np.asarray(Zbi.T, complex))   # Z_ib = Z_biᵀ (symmetric Z)
+        # the Schur complement cancels large terms: formed in extended precision, then rounded
+        D[k] = Zbb - Zbi @ X.astype(np.clongdouble)
     return D
 
 
@@ -364,8 +383,8 @@ def frf_coupled(M_s, K_s, C_s, boundary, D: np.ndarray, response, excitation,
     F[e, np.arange(len(e))] = 1.0
     H = np.empty((len(f), len(r), len(e)), complex)
     for k, fk in enumerate(f):
-        Z = _dynamic(Ms, Ks, Cs, 2 * np.pi * fk) + _scatter(n, b, D[k])
-        H[k] = spla.splu(Z.tocsc()).solve(F)[r]
+        # D(Ω) enters as a stiffness: K_s + Pᵀ D P with no mass or damping of its own
+        H[k] = _solve(Ms, Ks + _scatter(n, b, D[k]), Cs, 2 * np.pi * fk, F)[r]
     return H
 
 
