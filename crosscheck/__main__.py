@@ -2,8 +2,16 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
+
+# One BLAS thread unless the caller chose otherwise, set before numpy loads: on this 2-core
+# machine threaded OpenBLAS made the small dense eigen-solves 3–6× slower under load, and the
+# thread count changes the round-off of the lowest modes by up to 5e-8 — above the baseline's
+# 1e-9 — so the baseline is made and checked with the same single thread.
+for _variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_variable, "1")
 
 from crosscheck.group import GroupOptions
 from crosscheck.report import (DEFAULT_BASELINE, DEFAULT_OUT, GROUPS, compare_with_baseline,
