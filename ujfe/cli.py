@@ -1,4 +1,4 @@
-"""``python -m ujfe``: modal analysis, the case table, model export.
+"""``python -m ujfe``: modal analysis, the case table, model export, FRFs, the joint's D(ω).
 
 Bad input of any kind ends in one line on stderr naming the argument or field and what is
 allowed, exit code 2, and nothing written.
@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import warnings
 from pathlib import Path
@@ -16,11 +17,16 @@ import pandas as pd
 
 import ujfe
 from ujfe.cases import case_name
+from ujfe.dynamics import (DEFAULT_FMAX_HZ, DEFAULT_POINTS, DEFAULT_ZETA, craig_bampton,
+                           dynamic_stiffness, export_dynamic_stiffness, export_superelement,
+                           frequency_grid)
 from ujfe.element import BEAM_THEORIES
 from ujfe.errors import InputError
 from ujfe.export import export_json, export_mtx, write_atomically
 from ujfe.geometry import SUPPORT_KINDS
+from ujfe.substructure import drive_point_frf, split_joint
 from ujfe.sweep import frequency_matrix, frequency_sweep, psi_range, sweep_figure
+from ujfe.validation import integer
 
 SEED_CASES = ("case1", "case2", "case3", "case4")
 CASES_BAND_HZ = 100.0
@@ -139,6 +145,123 @@ def _add_sweep_parser(sub) -> None:
     p.set_defaults(run=cmd_sweep)
 
 
+def _out_directory(out: str, files: str) -> Path:
+    """``--out`` of a command writing several files: an existing directory or a new path."""
+    path = Path(out)
+    if path.exists() and not path.is_dir():
+        raise InputError(f"out: a directory for {files}, got {out!r}")
+    return path
+
+
+def frf_figure(table: pd.DataFrame, title: str):
+    """|H_dd| against frequency, log scale, one panel per direction of a ``drive_point_frf``
+    table (the study's Figures 4.4–4.9; matplotlib ``Figure``, no pyplot state)."""
+    from matplotlib.figure import Figure
+
+    columns = [c for c in table.columns if c.startswith("abs_H_")]
+    figure = Figure(figsize=(8.0, 1.0 + 2.4 * len(columns)), layout="constrained")
+    axes = figure.subplots(len(columns), 1, sharex=True, squeeze=False)[:, 0]
+    for ax, column in zip(axes, columns):
+        ax.semilogy(table["frequency_hz"], table[column], lw=1.0)
+        ax.set_ylabel(f"|H_{column.split('_')[2]}| [m/N]")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].set_title(title)
+    axes[-1].set_xlabel("frequency [Hz]")
+    return figure
+
+
+def cmd_frf(args) -> None:
+    """Drive-point receptances at one node: CSV to stdout or --out, or a PNG plot at --out."""
+    if args.format == "png" and args.out is None:
+        raise InputError("out: a file path for the plot, required with --format png, got none")
+    if args.out is not None and Path(args.out).is_dir():
+        raise InputError(f"out: a file path, not a directory, got {args.out!r}")
+    if not (math.isfinite(args.fmin) and args.fmin >= 0.0):
+        raise InputError(f"fmin: a finite frequency >= 0 [Hz], got {args.fmin!r}")
+    if not (math.isfinite(args.fmax) and args.fmax > args.fmin):
+        raise InputError(f"fmax: a finite frequency > fmin ({args.fmin:g} Hz), "
+                         f"got {args.fmax!r}")
+    freqs = frequency_grid(args.fmin, args.fmax, integer("points", args.points, minimum=2))
+    if not (math.isfinite(args.damping) and args.damping >= 0.0):
+        raise InputError(f"damping: a finite modal damping ratio >= 0 (0.01 = 1 %), "
+                         f"got {args.damping!r}")
+    model = _model(args)
+    table = drive_point_frf(model, args.node, args.dof.split(","), freqs, args.damping)
+    if args.format == "csv":
+        _emit(table.to_csv(index=False), args.out)
+        return
+    figure = frf_figure(table, f"{case_name(args.case)}: drive-point receptance at node "
+                               f"{args.node}, {100 * args.damping:g} % modal damping")
+    write_atomically(Path(args.out), lambda tmp: figure.savefig(tmp, format="png", dpi=110))
+
+
+def cmd_superelement(args) -> None:
+    """Craig–Bampton superelement of the joint onto its 12 interface DOF, exported to DIR."""
+    out = _out_directory(args.out, "superelement.npz and superelement_*.mtx")
+    split = split_joint(_model(args))
+    M, K, _ = split.joint_matrices()
+    cb = craig_bampton(M, K, np.arange(len(split.interface)), args.modes)
+    paths = export_superelement(out, cb, split.labels)
+    lowest = (f"lowest fixed-interface frequency {cb.fixed_interface_hz[0]:.6g} Hz" if args.modes
+              else "no fixed-interface modes (Guyan reduction)")
+    print(f"{case_name(args.case)}: Craig-Bampton superelement of the joint, N = {args.modes}, "
+          f"{len(cb.boundary)} interface + {args.modes} modal = {cb.K.shape[0]} coordinates "
+          f"(joint {len(split.joint)}, {len(cb.interior)} interior), {lowest}")
+    for path in paths:
+        print(path)
+
+
+def cmd_dynstiff(args) -> None:
+    """Exact dynamic stiffness D(ω) of the joint at the given frequencies, exported to DIR."""
+    out = _out_directory(args.out, "dynstiff.npz and dynstiff_*.mtx")
+    for f in args.freq:
+        if not (math.isfinite(f) and f >= 0.0):
+            raise InputError(f"freq: finite frequencies >= 0 [Hz], got {f!r}")
+    if args.rayleigh is not None and not all(math.isfinite(v) and v >= 0.0 for v in args.rayleigh):
+        a, b = args.rayleigh
+        raise InputError(f"rayleigh: two finite numbers >= 0, a [1/s] and b [s], got {a!r} {b!r}")
+    split = split_joint(_model(args))
+    M, K, C = split.joint_matrices(None if args.rayleigh is None else tuple(args.rayleigh))
+    D = dynamic_stiffness(M, K, C, np.arange(len(split.interface)), args.freq)
+    for path in export_dynamic_stiffness(out, args.freq, D, split.labels):
+        print(path)
+
+
+def _add_dynamics_parsers(sub) -> None:
+    p = sub.add_parser("frf", help="drive-point receptances at one node (modal superposition)")
+    _add_model_options(p)
+    p.add_argument("--node", type=int, required=True, metavar="N", help="node id")
+    p.add_argument("--dof", required=True, metavar="x,y,z",
+                   help="comma-separated translations (global frame), e.g. x,y,z")
+    p.add_argument("--fmin", type=float, default=0.0, metavar="HZ",
+                   help="lowest frequency [Hz] (default 0)")
+    p.add_argument("--fmax", type=float, default=DEFAULT_FMAX_HZ, metavar="HZ",
+                   help=f"highest frequency [Hz] (default {DEFAULT_FMAX_HZ:g})")
+    p.add_argument("--points", type=int, default=DEFAULT_POINTS,
+                   help=f"frequencies from fmin to fmax (default {DEFAULT_POINTS})")
+    p.add_argument("--damping", type=float, default=DEFAULT_ZETA, metavar="ZETA",
+                   help=f"modal damping ratio of every elastic mode (default {DEFAULT_ZETA:g})")
+    p.add_argument("--format", choices=("csv", "png"), default="csv")
+    p.add_argument("--out", metavar="PATH", help="write to this file (csv: else stdout)")
+    p.set_defaults(run=cmd_frf)
+
+    p = sub.add_parser("superelement", help="Craig–Bampton superelement of the joint")
+    _add_model_options(p)
+    p.add_argument("--modes", type=int, required=True, metavar="N",
+                   help="fixed-interface modes kept (0: Guyan)")
+    p.add_argument("--out", required=True, metavar="DIR", help="directory for the files")
+    p.set_defaults(run=cmd_superelement)
+
+    p = sub.add_parser("dynstiff", help="dynamic stiffness D(ω) of the joint, 12×12 complex")
+    _add_model_options(p)
+    p.add_argument("--freq", type=float, nargs="+", required=True, metavar="F",
+                   help="excitation frequencies [Hz]")
+    p.add_argument("--out", required=True, metavar="DIR", help="directory for the files")
+    p.add_argument("--rayleigh", type=float, nargs=2, default=None, metavar=("A", "B"),
+                   help="Rayleigh damping C = A M + B K, A [1/s], B [s] (default undamped)")
+    p.set_defaults(run=cmd_dynstiff)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(prog="python -m ujfe", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
@@ -161,6 +284,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default=".", help="directory (default .)")
     p.set_defaults(run=cmd_export)
     _add_sweep_parser(sub)
+    _add_dynamics_parsers(sub)
     return parser
 
 
