@@ -223,12 +223,13 @@ def frf_figure(model: ujfe.Model, node: int, reference: np.ndarray) -> Figure:
                                [i], [i], freqs)[:, 0, 0]
         ax = figure.add_subplot(3, 1, k + 1)
         ax.semilogy(freqs, np.abs(H), color="tab:blue", label="ujfe, 1 % modal damping")
-        for f in reference:
+        for f in reference[reference <= BAND_HZ]:
             ax.axvline(f, color="tab:orange", lw=0.6, alpha=0.6)
+        ax.set_xlim(0.0, BAND_HZ)
         ax.set_ylabel(f"|H_{d}{d}| [m/N]")
         ax.grid(True, which="both", alpha=0.3)
-    figure.axes[0].set_title("Drive-point receptance at node 2 of the driving shaft "
-                             "(orange: exudyn eigenfrequencies)")
+    figure.axes[0].set_title("Drive-point receptance 0.2 m from the clamp (node 2 of the study's "
+                             "mesh); orange: exudyn eigenfrequencies")
     figure.axes[-1].set_xlabel("frequency [Hz]")
     figure.axes[0].legend(loc="upper right")
     return figure

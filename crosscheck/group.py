@@ -32,9 +32,11 @@ class GroupResult:
     ``tables``: name -> DataFrame, written as ``name.csv`` and ``name.md``.
     ``figures``: name -> matplotlib Figure (Agg), written as ``name.png``.
     ``native``: quantity id -> value computed by the native model alone (ujfe), compared with
-    the committed baseline at a tight regression tolerance.
+    the committed baseline at a tight regression tolerance. ``notes``: paragraphs for the
+    group's section of summary.md.
     """
     checks: list[Check] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
     tables: dict[str, pd.DataFrame] = field(default_factory=dict)
     figures: dict = field(default_factory=dict)
     native: dict[str, float] = field(default_factory=dict)

@@ -73,6 +73,7 @@ def run_group(name: str, options: GroupOptions) -> GroupRun:
         merged.tables.update(part.tables)
         merged.figures.update(part.figures)
         merged.native.update(part.native)
+        merged.notes += part.notes
     run = GroupRun(name, merged, time.perf_counter() - start)
     run.counts = {s: sum(c.status == s for c in merged.checks) for s in ("pass", "fail", "error")}
     return run
@@ -200,6 +201,8 @@ def summary_markdown(runs: list[GroupRun], checks: pd.DataFrame, regressions: pd
                   f"{run.counts['pass']} pass, {run.counts['fail']} fail, "
                   f"{run.counts['error']} error, {run.seconds:.1f} s. "
                   f"All rows: [checks_{run.name}.csv](checks_{run.name}.csv).", ""]
+        for note in run.result.notes:
+            lines += [note, ""]
         own = checks[checks["group"] == run.name]
         if len(own):
             lines += [_markdown(own[["id", "value", "expected", "error", "error_kind",

@@ -165,6 +165,26 @@ def mode_shape_figure() -> Figure:
     return figure
 
 
+def match_note(tables: dict[str, pd.DataFrame]) -> str:
+    """How well the study's Table 4.4 FE column matches ujfe on each geometry, in words."""
+    seed = tables["study_table4_4_seed"]["ujfe_vs_study_fe"]
+    canonical = tables["study_table4_4_canonical"]
+    ratio = (canonical["ujfe_hz"] / canonical["study_fe_hz"]).iloc[2:]
+    parts = [f"on the seed geometry its first four non-zero FE modes are within "
+             f"{seed.iloc[2:6].abs().max():.1%} of ujfe (modes 3–6: "
+             + ", ".join(f"{v:+.1%}" for v in seed.iloc[2:6])
+             + f"), modes 7–20 within {seed.iloc[6:].abs().max():.0%}",
+             f"the canonical joint is a different, compact one: its modes 3–20 are "
+             f"{ratio.min():.1f} to {ratio.max():.1f} times the study's"]
+    return ("**The study did not give every dimension**: its cross-pin length, yoke offset and "
+            "yoke branch angle are unknown, so its tables cannot be reproduced exactly. The "
+            "seed geometry (cross-pin length and yoke offset 1.0 m) is the reconstruction that "
+            "matched its first FE modes; the canonical geometry is this project's default "
+            "(REFERENCE.md §2). Table 4.4: " + "; ".join(parts) + ". Its MATLAB column "
+            "differs from its own FE column by up to 13.5 %, and has a non-zero second mode "
+            "where the FE column and ujfe have a second mechanism (zero) mode.")
+
+
 def run(options: GroupOptions) -> GroupResult:
     result = GroupResult()
     all_claims = []
@@ -179,5 +199,6 @@ def run(options: GroupOptions) -> GroupResult:
                                            "natural frequency [Hz]", "exudyn", failure))
         all_claims += claims(geometry)
     result.tables["study_claims"] = pd.DataFrame(all_claims)
+    result.notes.append(match_note(result.tables))
     result.figures["case1_mode_shapes"] = mode_shape_figure()
     return result
