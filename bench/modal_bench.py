@@ -3,11 +3,14 @@
 (a) the seed-size model (case1, 220 free DOF): assemble, constrain and solve all modes, beside
     a bare ``scipy.linalg.eigh`` of the same run's final matrices (median of repeats);
 (b) refined case1 models up to >= 100,000 free DOF: assembly (mesh + element matrices +
-    COO->CSR + constraint transformation + reduction), the 20 lowest modes through
+    COO->CSR + constraint transformation + reduction + zero-mode count; the second one in
+    the process, the first reported as cold), the 20 lowest modes through
     ``Model.modal``, and a bare ``scipy.sparse.linalg.eigsh`` (shift-invert, same shift) on the
     same matrices; each size in a fresh process so its peak RSS is its own.
 
-Run: ``python bench/modal_bench.py [--max-refine 440]``.
+Run: ``OPENBLAS_NUM_THREADS=1 python bench/modal_bench.py [--max-refine 440]`` (one BLAS
+thread, as ``python -m crosscheck`` uses; with two, the small dense solves were 3–6× slower
+on this 2-core machine under load).
 """
 from __future__ import annotations
 
@@ -51,11 +54,15 @@ def seed_size(repeats: int = 30) -> dict:
 
 
 def _refined(refine: int, queue) -> None:
+    # the first assembly in a fresh process also pays for first-touch page faults and lazy
+    # imports; it is reported as assembly_cold_s, the timed one is the second
+    t_cold, _ = _timed(lambda: _assembled(refine))
     t_assembly, model = _timed(lambda: _assembled(refine))
     t_modal, result = _timed(lambda: model.modal(20))
     K, M = model.K_reduced.tocsc(), model.M_reduced.tocsc()
     t_bare, _ = _timed(lambda: spla.eigsh(K, 20, M, sigma=SPARSE_SHIFT, which="LM"))
-    queue.put({"refine": refine, "free_dofs": model.free_dofs, "assembly_s": t_assembly,
+    queue.put({"refine": refine, "free_dofs": model.free_dofs, "assembly_cold_s": t_cold,
+               "assembly_s": t_assembly,
                "modal_20_s": t_modal, "total_s": t_assembly + t_modal, "bare_eigsh_s": t_bare,
                "ratio_total_to_bare": (t_assembly + t_modal) / t_bare,
                "lowest_elastic_hz": float(result.elastic_frequencies_hz[0]),

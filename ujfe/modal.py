@@ -3,7 +3,8 @@
 Both solvers work on a shifted, inverted pencil M φ = ν (K − σM) φ, ν = 1 / (ω² − σ), with
 σ < 0 below the spectrum so that K − σM stays positive definite with zero modes present.
 
-- Dense LAPACK (``scipy.linalg.eigh``, all modes) up to ``DENSE_LIMIT`` coordinates, with
+- Dense LAPACK (``scipy.linalg.eigh``, all modes) up to ``DENSE_LIMIT`` coordinates, and
+  whenever (nearly) all modes are asked for, with
   σ = −√(max_i K_ii / M_ii): the geometric mean of 1 rad²/s² and the stiffest element's scale.
   Why: a direct solve of (K, M) has absolute eigenvalue errors of order ε·ω²_max, which for
   the seed joint (ω²_max ≈ 5e12 rad²/s²) is a relative error of 1.6e-6 on its 4.1 Hz mode;
@@ -21,13 +22,14 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-DENSE_LIMIT = 1500
+DENSE_LIMIT = 500
 SPARSE_SHIFT = -(2.0 * np.pi * 10.0) ** 2
 
 
-def spectral_shift(K: sp.spmatrix, M: sp.spmatrix) -> float:
-    """σ [rad²/s²] of the module docstring: −√(max_i K_ii / M_ii)."""
-    return -float(np.sqrt(np.max(K.diagonal() / M.diagonal())))
+def spectral_shift(K, M) -> float:
+    """σ [rad²/s²] of the module docstring: −√(max_i K_ii / M_ii) (sparse or dense K, M)."""
+    diagonal = (lambda A: A.diagonal()) if sp.issparse(K) else np.diag
+    return -float(np.sqrt(np.max(diagonal(K) / diagonal(M))))
 
 
 def eigen_solve(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
@@ -40,11 +42,14 @@ def eigen_solve(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
         method = "dense" if n <= DENSE_LIMIT or k >= n - 1 else "sparse"
     if method == "dense":
         # all modes then slice: the subset driver (gvx) is many times slower on this pencil
-        sigma = spectral_shift(K, M)
-        Md = M.toarray()
-        nu, vectors = sla.eigh(Md, K.toarray() - sigma * Md)
-        nu, vectors = nu[n - k:], vectors[:, n - k:]
-    elif method == "sparse":
+        Kd, Md = K.toarray(), M.toarray()
+        sigma = spectral_shift(Kd, Md)
+        nu, vectors = sla.eigh(Md, Kd - sigma * Md)
+        order = slice(n - 1, n - k - 1 if n > k else None, -1)     # largest ν = lowest ω²
+        nu, vectors = nu[order], vectors[:, order]
+        # eigh makes vᵀ(K − σM)v = 1, so vᵀMv = ν: M-normalise without another product
+        return sigma + 1.0 / nu, vectors / np.sqrt(nu)
+    if method == "sparse":
         sigma = SPARSE_SHIFT
         # eigsh in shift-invert mode returns ω² directly, nearest σ first; a fixed start
         # vector makes repeated runs bit-identical (the baseline compares at 1e-9)
@@ -53,7 +58,7 @@ def eigen_solve(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
         nu = 1.0 / (omega2 - sigma)
     else:
         raise ValueError(f"method: one of auto, dense, sparse, got {method!r}")
-    order = np.argsort(-nu)                  # largest ν = lowest ω²
+    order = np.argsort(-nu)
     nu, vectors = nu[order], vectors[:, order]
     vectors = vectors / np.sqrt(np.einsum("ij,ij->j", vectors, M @ vectors))
     return sigma + 1.0 / nu, vectors

@@ -118,6 +118,10 @@ class Model:
         return self.T.shape[1]
 
     @cached_property
+    def _mass_diagonal(self) -> np.ndarray:
+        return self.M.diagonal()
+
+    @cached_property
     def zero_mode_count(self) -> int:
         """Mechanism plus rigid-body modes, from the kinematics (``ujfe.mechanisms``)."""
         return count_zero_modes(self.mesh)
@@ -134,7 +138,7 @@ class Model:
         omega2, vectors = eigen_solve(self.K_reduced, self.M_reduced, n_modes, method)
         is_zero = np.arange(len(omega2)) < self.zero_mode_count
         u = self.T @ vectors
-        weighted = (self.M.diagonal()[:, None] * u**2).reshape(len(self.mesh.nodes), 6, -1)
+        weighted = (self._mass_diagonal[:, None] * u**2).reshape(len(self.mesh.nodes), 6, -1)
         participation = weighted.sum(axis=0).T
         participation /= participation.sum(axis=1, keepdims=True)
         return ModalResult(omega2, frequencies_hz(omega2, is_zero), is_zero, vectors,
