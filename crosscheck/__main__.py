@@ -80,7 +80,8 @@ def main(argv: list[str] | None = None) -> int:
         baseline = load_baseline(args.baseline)
         if show:
             sys.stderr.write(f"baseline updated: {path}\n")
-    regression_checks, regressions = compare_with_baseline(runs, baseline)
+    regression_checks, regressions = compare_with_baseline(runs, baseline,
+                                                           complete=options == GroupOptions())
     summary = write_report(args.out, runs, regression_checks, regressions)
     if show:
         verdict = "PASS" if summary["passed"] else "FAIL"

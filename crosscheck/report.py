@@ -97,11 +97,13 @@ def load_baseline(directory: Path) -> dict[str, float] | None:
                          f"malformed ({type(error).__name__}: {error})") from None
 
 
-def compare_with_baseline(runs: list[GroupRun], baseline: dict[str, float] | None
-                          ) -> tuple[list[Check], pd.DataFrame]:
+def compare_with_baseline(runs: list[GroupRun], baseline: dict[str, float] | None,
+                          complete: bool = True) -> tuple[list[Check], pd.DataFrame]:
     """Gate rows for the native quantities that moved (or vanished), and their table.
 
     ``baseline`` None (no baseline file) is itself an error row: nothing could be compared.
+    ``complete`` False (a run with non-default options, e.g. other angles or ``--quick``)
+    compares what was computed and does not miss what was not asked for.
     """
     checks, rows = [], []
     if baseline is None:
@@ -112,7 +114,8 @@ def compare_with_baseline(runs: list[GroupRun], baseline: dict[str, float] | Non
         prefix = f"{run.name}."
         current = run.result.native
         old = {k: v for k, v in baseline.items() if k.startswith(prefix)}
-        errored = run.counts.get("error", 0) > 0
+        # a group that errored, or a partial run, cannot be expected to compute everything
+        expect_all = complete and run.counts.get("error", 0) == 0
         moved = 0
         for key, value in sorted(current.items()):
             if key not in old:
@@ -126,14 +129,14 @@ def compare_with_baseline(runs: list[GroupRun], baseline: dict[str, float] | Non
                              "rel_change": change, "status": "moved"})
                 checks.append(gate(f"baseline.{key}", "baseline", "native quantity", "baseline",
                                    value, old[key], REGRESSION_RTOL, detail="moved since the baseline"))
-        missing = [k for k in old if k not in current]
-        if not errored:
+        missing = [k for k in old if k not in current] if expect_all else []
+        if missing:
             for key in missing:
                 rows.append({"quantity": key, "baseline": old[key], "now": math.nan,
                              "rel_change": math.nan, "status": "missing"})
                 checks.append(error_row(f"baseline.{key}", "baseline", "native quantity",
                                         "baseline", "in the baseline but no longer computed"))
-        if not moved and not (missing and not errored):
+        if not moved and not missing:
             checks.append(gate(f"baseline.{run.name}", "baseline", "native quantities moved",
                                "baseline", 0, 0, 0, "abs",
                                f"{len(current)} quantities within {REGRESSION_RTOL:g} relative"))

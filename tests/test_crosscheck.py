@@ -112,3 +112,21 @@ def test_list_names_every_group(capsys):
     text = capsys.readouterr().out
     for name in report.GROUPS:
         assert text.count(f"{name}:") >= 1
+
+
+def test_a_vanished_quantity_fails_only_in_a_complete_run(tmp_path, tiny):
+    out, base = tmp_path / "out", tmp_path / "base"
+    assert main(["tiny", "--out", str(out), "--baseline", str(base), "--update-baseline"]) == 0
+
+    class WithoutNative:
+        @staticmethod
+        def run(options):
+            result = tiny_group().run(options)
+            result.native.clear()
+            return result
+    tiny["tests.tiny"] = WithoutNative
+    assert main(["tiny", "--quick", "--out", str(out), "--baseline", str(base)]) == 0
+    assert main(["tiny", "--out", str(out), "--baseline", str(base)]) == 1
+    row = [c for c in json.loads((out / "summary.json").read_text())["checks"]
+           if c["id"] == "baseline.tiny.one"][0]
+    assert row["status"] == "error" and row["detail"] == "in the baseline but no longer computed"
