@@ -282,11 +282,16 @@ def _closed_form_samples(alpha_deg: float, psi: np.ndarray) -> EngineSamples:
 STYLES = ("-", "--", "-.", ":", (0, (5, 1, 1, 1, 1, 1)), (0, (1, 3)))
 
 
-def _figure_theta(alphas, samples) -> Figure:
-    """θ vs ψ over 0–180° (the study's Figure 2.3), engines as markers on the closed form."""
+def _axes():
+    """A figure on an Agg canvas (no pyplot state) and its one axes."""
     fig = Figure(figsize=(7.0, 5.5), layout="constrained")
     FigureCanvasAgg(fig)
-    ax = fig.subplots()
+    return fig, fig.subplots()
+
+
+def _figure_theta(alphas, samples) -> Figure:
+    """θ vs ψ over 0–180° (the study's Figure 2.3), engines as markers on the closed form."""
+    fig, ax = _axes()
     psi_deg = np.linspace(0.0, 180.0, 721)
     for i, a in enumerate(alphas):
         line, = ax.plot(psi_deg, kin.output_angle_deg(psi_deg, a),
@@ -301,9 +306,7 @@ def _figure_theta(alphas, samples) -> Figure:
 
 def _figure_speed(alphas, samples) -> Figure:
     """θ' vs ψ over 0–360° at 30 °/s (the study's Figure 2.4), engines as markers."""
-    fig = Figure(figsize=(7.0, 5.5), layout="constrained")
-    FigureCanvasAgg(fig)
-    ax = fig.subplots()
+    fig, ax = _axes()
     psi_deg = np.linspace(0.0, 360.0, 1441)
     for i, a in enumerate(alphas):
         speed = np.degrees(kin.output_speed(np.radians(psi_deg), math.radians(a), STUDY_SPEED))

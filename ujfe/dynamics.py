@@ -238,6 +238,16 @@ def _solve(Ms, Ks, Cs, w: float, F: np.ndarray) -> np.ndarray:
     return x + lu.solve(np.asarray(residual, complex))
 
 
+def _unit_loads(n: int, response, excitation, n_freqs: int):
+    """Checked response indices, the unit loads F (n, n_exc) on the excitation DOF, and the
+    empty receptance H (n_freqs, n_resp, n_exc) a direct FRF fills."""
+    r = _indices("response", response, n)
+    e = _indices("excitation", excitation, n)
+    F = np.zeros((n, len(e)), complex)
+    F[e, np.arange(len(e))] = 1.0
+    return r, F, np.empty((n_freqs, len(r), len(e)), complex)
+
+
 def frf_direct(M, K, C, response, excitation, freqs_hz=None) -> np.ndarray:
     """Receptance by solving (K + iΩC − Ω²M) x = F at every frequency, H (n_f, n_resp, n_exc).
 
@@ -252,11 +262,7 @@ def frf_direct(M, K, C, response, excitation, freqs_hz=None) -> np.ndarray:
         Ms, Ks, Cs = Ms.toarray(), Ks.toarray(), Cs.toarray()
     n = Ms.shape[0]
     f = _frequencies(freqs_hz)
-    r = _indices("response", response, n)
-    e = _indices("excitation", excitation, n)
-    F = np.zeros((n, len(e)), complex)
-    F[e, np.arange(len(e))] = 1.0
-    H = np.empty((len(f), len(r), len(e)), complex)
+    r, F, H = _unit_loads(n, response, excitation, len(f))
     for k, fk in enumerate(f):
         w = 2 * np.pi * fk
         if dense:
@@ -377,11 +383,7 @@ def frf_coupled(M_s, K_s, C_s, boundary, D: np.ndarray, response, excitation,
     if D.shape != (len(f), len(b), len(b)):
         raise InputError("D: shape (n_freqs, n_boundary, n_boundary) = "
                          f"{(len(f), len(b), len(b))}, got {D.shape}")
-    r = _indices("response", response, n)
-    e = _indices("excitation", excitation, n)
-    F = np.zeros((n, len(e)), complex)
-    F[e, np.arange(len(e))] = 1.0
-    H = np.empty((len(f), len(r), len(e)), complex)
+    r, F, H = _unit_loads(n, response, excitation, len(f))
     for k, fk in enumerate(f):
         # D(Ω) enters as a stiffness: K_s + Pᵀ D P with no mass or damping of its own
         H[k] = _solve(Ms, Ks + _scatter(n, b, D[k]), Cs, 2 * np.pi * fk, F)[r]
