@@ -1,9 +1,8 @@
 """Benchmark: receptance at 1000 frequencies × 3 DOF, modal superposition against direct solve.
 
-Model: the synthetic 220-coordinate clamped shaft–U-joint frame in the seed geometry
-(``tests/test_dynamics.py::ujoint_frame``, pin length 1.0 m, yoke offset 1.0 m, 5/5/5/4
-Timoshenko elements), response and excitation ux, uy, uz of the driving shaft's second node
-(the 3 × 3 receptance matrix), 0–200 Hz. Two damping models, each identical in both paths:
+Model: ``seed1``, the study's Case I on the seed geometry (220 free DOF, pin length and yoke
+offset 1.0 m, 5/5/5/4 Timoshenko elements), response and excitation ux, uy, uz of the driving
+shaft's second node (the 3 × 3 receptance matrix), 0–200 Hz. Two damping models, each identical in both paths:
 
 - ``modal``: ζ = 1 % in every elastic mode (the study's); the direct path needs the dense
   modal damping matrix C = M Φ diag(2ζω) Φᵀ M.
@@ -25,9 +24,7 @@ import argparse
 import json
 import os
 import platform
-import sys
 import time
-from pathlib import Path
 
 # 220² problems: BLAS threads only add overhead (10× on a loaded 2-core machine, measured);
 # must be set before numpy loads its BLAS. Set the variable yourself to override.
@@ -36,11 +33,16 @@ BLAS_THREADS = os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 import scipy  # noqa: E402
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from tests.test_dynamics import SEED, frf_error, ujoint_frame  # noqa: E402
+import ujfe  # noqa: E402
 from ujfe import dynamics as dy  # noqa: E402
 from ujfe.modal import eigen_solve  # noqa: E402
+from ujfe.substructure import node_coordinates  # noqa: E402
+
+
+def frf_error(H, H_ref) -> float:
+    """max over frequency of ‖H − H_ref‖ / ‖H_ref‖ (Frobenius over the DOF pairs)."""
+    return float(np.max(np.linalg.norm(H - H_ref, axis=(1, 2))
+                        / np.linalg.norm(H_ref, axis=(1, 2))))
 
 
 def best_time(call, repeat: int) -> tuple[float, object]:
@@ -58,20 +60,21 @@ def main(argv=None) -> dict:
     parser.add_argument("--repeat", type=int, default=20, help="runs of each fast call")
     args = parser.parse_args(argv)
 
-    frame = ujoint_frame(**SEED)
+    model = ujfe.load_case("seed1")
+    M, K, n_zero = model.M_reduced, model.K_reduced, model.zero_mode_count
     f = dy.frequency_grid(0.0, 200.0, 1000)
-    dofs = frame.drive
-    t_eig, (w2, Phi) = best_time(lambda: eigen_solve(frame.K, frame.M), args.repeat)
+    dofs = node_coordinates(model, model.mesh.named["driving_shaft_node2"])[:3]
+    t_eig, (w2, Phi) = best_time(lambda: eigen_solve(K, M), args.repeat)
     omega = np.sqrt(np.clip(w2, 0.0, None))
-    omega[:frame.n_zero] = 0.0
+    omega[:n_zero] = 0.0
 
     b = 2 * dy.DEFAULT_ZETA / (2 * np.pi * 100.0)
     cases = {
-        "modal": (dy.DEFAULT_ZETA, dy.modal_damping(frame.M, omega, Phi)),
-        "rayleigh": (b * omega / 2, dy.rayleigh_damping(frame.M, frame.K, 0.0, b)),
+        "modal": (dy.DEFAULT_ZETA, dy.modal_damping(M, omega, Phi)),
+        "rayleigh": (b * omega / 2, dy.rayleigh_damping(M, K, 0.0, b)),
     }
-    out = {"model": "seed-geometry shaft-U-joint frame (tests/test_dynamics.py)",
-           "coordinates": frame.M.shape[0], "zero_modes": frame.n_zero, "modes_kept": len(omega),
+    out = {"model": "seed1 (ujfe.load_case)",
+           "coordinates": M.shape[0], "zero_modes": n_zero, "modes_kept": len(omega),
            "frequencies": len(f), "band_hz": [0.0, 200.0], "dofs": len(dofs),
            "timing": f"seconds; best of {args.repeat} runs (modal, eigen), one run (direct)",
            "eigen_solve_s": t_eig,
@@ -80,7 +83,7 @@ def main(argv=None) -> dict:
            "scipy": scipy.__version__, "cases": {}}
     for name, (zeta, C) in cases.items():
         t_modal, Hm = best_time(lambda: dy.frf_modal(omega, Phi, dofs, dofs, f, zeta), args.repeat)
-        t_direct, Hd = best_time(lambda: dy.frf_direct(frame.M, frame.K, C, dofs, dofs, f[1:]), 1)
+        t_direct, Hd = best_time(lambda: dy.frf_direct(M, K, C, dofs, dofs, f[1:]), 1)
         out["cases"][name] = {"modal_s": t_modal, "direct_s": t_direct,
                               "speedup": t_direct / t_modal,
                               "max_rel_difference": frf_error(Hm[1:], Hd)}

@@ -1,12 +1,11 @@
 """Damping, state-space modes, FRFs, dynamic stiffness and Craig–Bampton (ujfe.dynamics).
 
-The systems are built here, not taken from ujfe.Model: spring–mass chains, and a clamped
-shaft–U-joint frame in the layout of REFERENCE.md §2 assembled from ujfe's beam element
-(``ujoint_frame``, also the benchmark's model), split exactly into its shafts and its joint.
+The systems: spring–mass chains, a cantilever from ujfe.references, and the clamped
+shaft–U-joint models of ujfe (``ujoint_frame``: seed1, coarse seed1, case1), split exactly
+into shafts and joint by ujfe.substructure.split_joint.
 """
 from __future__ import annotations
 
-import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,16 +16,17 @@ import scipy.sparse as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+import ujfe
 from ujfe import dynamics as dy
-from ujfe.assembly import assemble
-from ujfe.element import local_frames, local_matrices, to_global
 from ujfe.errors import InputError
 from ujfe.modal import eigen_solve
-from ujfe.sections import Material, rectangle, solid_circle
+from ujfe.references import CLAMPED_END, straight_beam_matrices
+from ujfe.sections import Material, solid_circle
+from ujfe.substructure import node_coordinates, split_joint
 
 STEEL = Material(2.0e11, 7850.0, 0.3)
-SEED = {"pin_half": 0.5, "offset": 1.0}           # the seed geometry of REFERENCE.md §1
-CANONICAL = {"pin_half": 0.025, "offset": 0.025}  # the compact default joint of §2
+SMALL = {"input_shaft_elements": 2, "output_shaft_elements": 2, "yoke_branch_elements": 1,
+         "cross_pin_elements": 2}                 # a coarse mesh for the dense tests
 
 
 # ------------------------------------------------------------------------------- systems
@@ -43,7 +43,7 @@ def chain(masses, springs, grounded: bool = True):
 
 @dataclass
 class Frame:
-    """A clamped shaft–U-joint frame in reduced coordinates (clamp removed, pins released).
+    """A clamped shaft–U-joint model in reduced coordinates (ujfe.Model + split_joint).
 
     ``parts``: "shaft" and "joint" → (M, K), summing to (M, K); ``boundary``: the 12
     coordinates of the input shaft's end then the output shaft's start (ux … rz each);
@@ -57,97 +57,23 @@ class Frame:
     n_zero: int = 2          # cross about pin 1, output side about pin 2
 
 
-def ujoint_frame(pin_half: float, offset: float, n_shaft: int = 5, n_yoke: int = 5,
-                 n_pin: int = 4, shaft_length: float = 1.0) -> Frame:
-    """Input shaft along X clamped at its far end, two yokes, a cross of two pins, output shaft.
-
-    Pin 1 along Z and pin 2 along Y, each end a node of its own that shares every coordinate
-    of its yoke tip but the rotation about the pin axis (rz resp. ry): 6·41 − 20 − 6 = 220
-    coordinates with the default element counts. Timoshenko elements, steel, shafts Ø 10 mm,
-    yokes 10 × 10 mm, pins Ø 5 mm.
-    """
-    nodes, table, elements = [], [], []
-    count = itertools.count()
-
-    def node(x, twin=None, free=None):
-        nodes.append(np.asarray(x, float))
-        dofs = np.array([next(count) for _ in range(6)]) if twin is None else table[twin].copy()
-        if twin is not None:
-            dofs[free] = next(count)
-        table.append(dofs)
-        return len(nodes) - 1
-
-    def member(start, end, n, section, part, end_node=None):
-        x0, x1 = nodes[start], np.asarray(end, float)
-        prev = start
-        for k in range(1, n + 1):
-            nxt = end_node if k == n and end_node is not None else node(x0 + (x1 - x0) * k / n)
-            elements.append((prev, nxt, section, part))
-            prev = nxt
-        return prev
-
-    c, e, L = pin_half, offset, shaft_length
-    shaft, yoke, pin = (solid_circle(0.010, STEEL.poisson),
-                        rectangle(0.010, 0.010, STEEL.poisson), solid_circle(0.005, STEEL.poisson))
-    clamp = node([-e - L, 0, 0])
-    in_end = member(clamp, [-e, 0, 0], n_shaft, shaft, "shaft")
-    tips1 = [member(in_end, [0, 0, s * c], n_yoke, yoke, "joint") for s in (-1, 1)]
-    pins1 = [node([0, 0, s * c], twin=t, free=5) for s, t in zip((-1, 1), tips1)]
-    centre = member(pins1[0], [0, 0, 0], n_pin // 2, pin, "joint")
-    member(centre, [0, 0, c], n_pin // 2, pin, "joint", end_node=pins1[1])
-    pins2 = [member(centre, [0, s * c, 0], n_pin // 2, pin, "joint") for s in (-1, 1)]
-    tips2 = [node([0, s * c, 0], twin=p, free=4) for s, p in zip((-1, 1), pins2)]
-    out_start = member(tips2[0], [e, 0, 0], n_yoke, yoke, "joint")
-    member(tips2[1], [e, 0, 0], n_yoke, yoke, "joint", end_node=out_start)
-    member(out_start, [e + L, 0, 0], n_shaft, shaft, "shaft")
-
-    parts, number = assemble_parts(np.array(nodes), np.array(table), elements, table[clamp])
-    M = parts["shaft"][0] + parts["joint"][0]
-    K = parts["shaft"][1] + parts["joint"][1]
-    boundary = number[np.concatenate([table[in_end], table[out_start]])]
-    return Frame(M.tocsr(), K.tocsr(), parts, boundary, number[table[clamp + 1][:3]])
-
-
-def assemble_parts(X, table, elements, held):
-    """Per-part (M, K) CSR over the coordinates not in ``held``, and the coordinate renumbering.
-
-    ``X`` node positions [m]; ``table`` (n_nodes, 6) coordinate numbers of each node (shared
-    numbers join nodes); ``elements`` (node a, node b, Section, part name).
-    """
-    a, b = np.array([el[0] for el in elements]), np.array([el[1] for el in elements])
-    prop = {name: np.array([getattr(el[2], name) for el in elements])
-            for name in ("A", "Iy", "Iz", "J", "kappa_y", "kappa_z")}
-    one = np.ones(len(elements))
-    axis = X[b] - X[a]
-    k_loc, m_loc = local_matrices(np.linalg.norm(axis, axis=1), STEEL.E * one, STEEL.G * one,
-                                  STEEL.density * one, prop["A"], prop["Iy"], prop["Iz"],
-                                  prop["J"], prop["kappa_y"], prop["kappa_z"])
-    along_z = np.abs(axis[:, 2]) > 0.99 * np.linalg.norm(axis, axis=1)
-    frames = local_frames(X[a], X[b], np.where(along_z[:, None], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]))
-    k_el, m_el = to_global(k_loc, frames), to_global(m_loc, frames)
-    dofs = np.hstack([table[a], table[b]])
-    n_all = table.max() + 1
-    keep = np.setdiff1d(np.arange(n_all), held)
-    number = np.full(n_all, -1)
-    number[keep] = np.arange(len(keep))
-    parts = {}
-    for part in sorted({el[3] for el in elements}):
-        sel = np.array([el[3] == part for el in elements])
-        parts[part] = tuple(assemble(x[sel], dofs[sel], n_all)[keep][:, keep].tocsr()
-                            for x in (m_el, k_el))
-    return parts, number
+def ujoint_frame(case: str, **changes) -> Frame:
+    """The model of ``case`` (ujfe.load_case changes allowed), split at the joint."""
+    model = ujfe.load_case(case, **changes)
+    cut = split_joint(model)
+    drive = node_coordinates(model, model.mesh.named["driving_shaft_node2"])[:3]
+    return Frame(model.M_reduced, model.K_reduced,
+                 {"shaft": (cut.M_shafts, cut.K_shafts), "joint": (cut.M_joint, cut.K_joint)},
+                 cut.interface, drive, model.zero_mode_count)
 
 
 def cantilever(n_elements: int, direction=(1.0, 2.0, 2.0), length: float = 1.0):
     """(M, K) of a clamped Ø 10 mm steel cantilever along ``direction``: in the global frame
     every one of the six nodal DOFs couples with the others."""
-    d = np.asarray(direction, float) / np.linalg.norm(direction)
-    X = np.linspace(0.0, length, n_elements + 1)[:, None] * d
-    table = np.arange(6 * (n_elements + 1)).reshape(-1, 6)
-    section = solid_circle(0.010, STEEL.poisson)
-    elements = [(k, k + 1, section, "beam") for k in range(n_elements)]
-    parts, _ = assemble_parts(X, table, elements, table[0])
-    return parts["beam"]
+    K, M = straight_beam_matrices(solid_circle(0.010, STEEL.poisson), STEEL.E, STEEL.poisson,
+                                  STEEL.density, length, n_elements, CLAMPED_END, "timoshenko",
+                                  direction, orientation=(0.0, 0.0, 1.0))
+    return M, K
 
 
 @dataclass
@@ -192,12 +118,12 @@ def frf_error(H, H_ref) -> float:
 
 @pytest.fixture(scope="module")
 def seed():
-    return ujoint_frame(**SEED)
+    return ujoint_frame("seed1")           # the seed geometry of REFERENCE.md §1
 
 
 @pytest.fixture(scope="module")
 def small_seed():
-    return ujoint_frame(**SEED, n_shaft=2, n_yoke=1, n_pin=2)
+    return ujoint_frame("seed1", **SMALL)
 
 
 # ------------------------------------------------------------------------------- damping
@@ -493,7 +419,7 @@ def test_seed_superelement_needs_55_fixed_interface_modes(seed):
 def test_compact_joint_is_quasi_static_below_200_hz():
     """The canonical 50 mm joint's first fixed-interface mode is above 5 kHz, so the Guyan
     superelement (no modes) already gives every frequency below 200 Hz within 0.01 %."""
-    frame = ujoint_frame(**CANONICAL)
+    frame = ujoint_frame("case1")          # the compact default joint of §2
     f_full = _full_frequencies(frame)
     band = np.flatnonzero(f_full < 200.0)[frame.n_zero:]
     f_cb, _ = _coupled_frequencies(frame, 0)

@@ -51,6 +51,16 @@ def straight_beam_modes(section: Section, E: float, nu: float, rho: float, lengt
                         n_modes: int | None = None, rotary_inertia: bool = True) -> np.ndarray:
     """ω² [rad²/s²] of a straight beam along ``direction`` cut into ``n_elements``;
     ``fixed`` lists the (node, dof) held, node −1 being the last one."""
+    K, M = straight_beam_matrices(section, E, nu, rho, length, n_elements, fixed, beam,
+                                  direction, orientation, rotary_inertia)
+    return eigen_solve(K, M, n_modes)[0]
+
+
+def straight_beam_matrices(section: Section, E: float, nu: float, rho: float, length: float,
+                           n_elements: int, fixed: list[tuple[int, int]], beam: str,
+                           direction=(1.0, 0.0, 0.0), orientation=(0.0, 1.0, 0.0),
+                           rotary_inertia: bool = True):
+    """Reduced (K, M), CSR, of the straight beam of ``straight_beam_modes``."""
     d = np.asarray(direction, float) / np.linalg.norm(direction)
     nodes = np.linspace(0.0, length, n_elements + 1)[:, None] * d
     elements = np.column_stack([np.arange(n_elements), np.arange(1, n_elements + 1)])
@@ -67,7 +77,7 @@ def straight_beam_modes(section: Section, E: float, nu: float, rho: float, lengt
     M = assemble(to_global(m, frames), dofs, n_dofs)
     held = np.array([6 * (node % len(nodes)) + dof for node, dof in fixed], dtype=int)
     T = constraint_transformation(len(nodes), (), held)
-    return eigen_solve(reduce(K, T), reduce(M, T), n_modes)[0]
+    return reduce(K, T), reduce(M, T)
 
 
 def nearest(computed: np.ndarray, expected: np.ndarray) -> np.ndarray:
