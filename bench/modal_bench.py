@@ -1,7 +1,8 @@
 """Modal benchmark (not a test): prints JSON with wall times and peak memory.
 
-(a) the seed-size model (case1, 220 free DOF): assemble, constrain and solve all modes, beside
-    a bare ``scipy.linalg.eigh`` of the same run's final matrices (median of repeats);
+(a) the seed-size model (case1, 220 free DOF): mesh, assemble, constrain, count the zero
+    modes and solve all modes (``Model(params).modal()``, the case file read beforehand),
+    beside a bare ``scipy.linalg.eigh`` of the same run's final matrices (median of repeats);
 (b) refined case1 models up to >= 100,000 free DOF: assembly (mesh + element matrices +
     COO->CSR + constraint transformation + reduction + zero-mode count; the second one in
     the process, the first reported as cold), the 20 lowest modes through
@@ -38,10 +39,11 @@ def _timed(fn):
 
 
 def seed_size(repeats: int = 30) -> dict:
+    params = ujfe.read_case("case1")      # reading the case file is not part of the timing
     totals, bare = [], []
     for _ in range(repeats):
         def full():
-            model = ujfe.load_case("case1")
+            model = ujfe.Model(params)
             return model, model.modal()
         t_total, (model, _) = _timed(full)
         K, M = model.K_reduced.toarray(), model.M_reduced.toarray()

@@ -19,12 +19,26 @@ def element_dofs(elements: np.ndarray) -> np.ndarray:
     return (6 * elements[:, :, None] + np.arange(6)).reshape(len(elements), 12)
 
 
-def assemble(matrices: np.ndarray, dofs: np.ndarray, n_dofs: int) -> sp.csr_matrix:
-    """Sum the (n_el, k, k) element matrices into an n_dofs² CSR matrix (COO → CSR)."""
+def scatter_indices(dofs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """COO row and column indices of every entry of the (n_el, k, k) element matrices."""
     k = dofs.shape[1]
-    rows = np.repeat(dofs, k, axis=1).ravel()
-    cols = np.tile(dofs, (1, k)).ravel()
-    return sp.coo_matrix((matrices.ravel(), (rows, cols)), shape=(n_dofs, n_dofs)).tocsr()
+    return np.repeat(dofs, k, axis=1).ravel(), np.tile(dofs, (1, k)).ravel()
+
+
+def assemble(matrices: np.ndarray, dofs: np.ndarray, n_dofs: int,
+             diagonal: tuple[np.ndarray, np.ndarray] | None = None,
+             indices: tuple[np.ndarray, np.ndarray] | None = None) -> sp.csr_matrix:
+    """Sum the (n_el, k, k) element matrices into an n_dofs² CSR matrix (COO → CSR).
+
+    ``diagonal``: optional (dofs, values) added on the diagonal (support springs);
+    ``indices``: ``scatter_indices(dofs)`` when already computed.
+    """
+    rows, cols = scatter_indices(dofs) if indices is None else indices
+    values = matrices.ravel()
+    if diagonal is not None:
+        rows, cols = np.concatenate([rows, diagonal[0]]), np.concatenate([cols, diagonal[0]])
+        values = np.concatenate([values, diagonal[1]])
+    return sp.coo_matrix((values, (rows, cols)), shape=(n_dofs, n_dofs)).tocsr()
 
 
 def element_matrices(mesh: Mesh, beam: str) -> tuple[np.ndarray, np.ndarray]:
@@ -35,13 +49,12 @@ def element_matrices(mesh: Mesh, beam: str) -> tuple[np.ndarray, np.ndarray]:
     return to_global(k_local, mesh.frames), to_global(m_local, mesh.frames)
 
 
-def support_springs(mesh: Mesh) -> sp.csr_matrix:
-    """Diagonal stiffness of the elastic supports (springs to ground, global axes)."""
-    n_dofs = 6 * len(mesh.nodes)
+def support_springs(mesh: Mesh) -> tuple[np.ndarray, np.ndarray]:
+    """(global DOF, stiffness) of the elastic supports' springs to ground, global axes."""
     elastic = [s for s in mesh.supports if s.kind == "elastic"]
-    dofs = np.array([6 * s.node + np.arange(6) for s in elastic], dtype=int).ravel()
-    values = np.array([s.stiffness for s in elastic], dtype=float).ravel()
-    return sp.coo_matrix((values, (dofs, dofs)), shape=(n_dofs, n_dofs)).tocsr()
+    dofs = np.array([6 * s.node + np.arange(6) for s in elastic], dtype=int).reshape(-1)
+    values = np.array([s.stiffness for s in elastic], dtype=float).reshape(-1)
+    return dofs, values
 
 
 def global_matrices(mesh: Mesh, beam: str) -> tuple[sp.csr_matrix, sp.csr_matrix]:
@@ -49,4 +62,6 @@ def global_matrices(mesh: Mesh, beam: str) -> tuple[sp.csr_matrix, sp.csr_matrix
     k_el, m_el = element_matrices(mesh, beam)
     dofs = element_dofs(mesh.elements)
     n_dofs = 6 * len(mesh.nodes)
-    return assemble(k_el, dofs, n_dofs) + support_springs(mesh), assemble(m_el, dofs, n_dofs)
+    indices = scatter_indices(dofs)
+    return (assemble(k_el, dofs, n_dofs, support_springs(mesh), indices),
+            assemble(m_el, dofs, n_dofs, indices=indices))

@@ -110,6 +110,13 @@ def local_matrices(L, E, G, rho, A, Iy, Iz, J, kappa_y, kappa_z,
     return K, M
 
 
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a × b over the last axis of 3-vectors (np.cross costs ~40 µs a call at this size)."""
+    return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
+                     a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
+                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]], axis=-1)
+
+
 def local_frames(x0: np.ndarray, x1: np.ndarray, orientation: np.ndarray) -> np.ndarray:
     """(n, 3, 3) element frames: rows are local x, y, z in global coordinates.
 
@@ -127,7 +134,7 @@ def local_frames(x0: np.ndarray, x1: np.ndarray, orientation: np.ndarray) -> np.
     if np.any(ny <= 1e-9 * np.linalg.norm(orientation, axis=1)):
         raise ValueError("orientation: must not be parallel to its element")
     ey = y / ny[:, None]
-    ez = np.cross(ex, ey)
+    ez = cross(ex, ey)
     return np.stack([ex, ey, ez], axis=1)
 
 

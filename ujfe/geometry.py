@@ -20,7 +20,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ujfe.element import local_frames
+from ujfe.element import cross, local_frames
 from ujfe.sections import Material, Section, hollow_circle, rectangle
 from ujfe.validation import validate_parameters
 
@@ -135,7 +135,7 @@ def joint_axes(alpha: float, psi: float) -> dict[str, np.ndarray]:
     input_axis = np.array([1.0, 0.0, 0.0])
     output_axis = np.array([math.cos(alpha), 0.0, math.sin(alpha)])
     pin1 = np.array([0.0, -math.sin(psi), math.cos(psi)])
-    pin2 = np.cross(pin1, output_axis)     # +Y for α = ψ = 0
+    pin2 = cross(pin1, output_axis)        # +Y for α = ψ = 0
     pin2 /= np.linalg.norm(pin2)
     return {"input_axis": input_axis, "pin1": pin1, "pin2": pin2, "output_axis": output_axis}
 
@@ -185,8 +185,8 @@ def build_mesh(p: JointParameters) -> Mesh:
     e_in, e_out, pin1, pin2 = ax["input_axis"], ax["output_axis"], ax["pin1"], ax["pin2"]
     # Section orientation (local y): the normal of each yoke's plane, so the yoke width lies
     # along it; the shafts take their yoke's normal, each pin the other shaft's axis.
-    in_normal = np.cross(pin1, e_in)
-    out_normal = np.cross(e_out, pin2)
+    in_normal = cross(pin1, e_in)
+    out_normal = cross(e_out, pin2)
     half_pin = 0.5 * p.cross_pin_length
 
     b = _MeshBuilder()

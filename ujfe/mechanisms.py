@@ -58,8 +58,8 @@ def rigid_motion_constraints(mesh: Mesh) -> np.ndarray:
     for joint in mesh.pin_joints:
         diff = node_motion(joint.yoke_node) - node_motion(joint.pin_node)
         axis = joint.axis / np.linalg.norm(joint.axis)
-        normals = np.linalg.svd(axis[None, :])[2][1:]          # two unit normals of the axis
-        rows += [diff[:3], normals @ diff[3:]]
+        # rotations equal but for the axial part: (I − a aᵀ)(ω_yoke − ω_pin) = 0, rank 2
+        rows += [diff[:3], (np.eye(3) - np.outer(axis, axis)) @ diff[3:]]
     for support in mesh.supports:
         held = FIXED_BY_SUPPORT[support.kind]
         if support.kind == "elastic":

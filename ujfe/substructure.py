@@ -79,9 +79,7 @@ def split_joint(model: Model) -> JointSplit:
     in_joint = np.isin(mesh.part, JOINT_PARTS)
     parts = []
     for members, springs in ((in_joint, None), (~in_joint, support_springs(mesh))):
-        K = assemble(k_el[members], dofs[members], n_dofs)
-        if springs is not None:
-            K = K + springs
+        K = assemble(k_el[members], dofs[members], n_dofs, springs)
         parts += [reduce(K, model.T), reduce(assemble(m_el[members], dofs[members], n_dofs), model.T)]
     K_j, M_j, K_s, M_s = parts
     interface = np.concatenate([node_coordinates(model, mesh.named[n]) for n in INTERFACE_NODES])
