@@ -55,4 +55,4 @@ def constraint_transformation(n_nodes: int, pin_joints, fixed: np.ndarray) -> sp
 def reduce(matrix: sp.spmatrix, T: sp.csr_matrix) -> sp.csr_matrix:
     """Tᵀ A T (CSR). Symmetric A gives a result symmetric to round-off (1.4e-16 of its largest
     entry measured at 100,000 DOF), which every solver used here tolerates."""
-    return (T.T.tocsr() @ (matrix @ T)).tocsr()
+    return (T.T.tocsr() @ matrix @ T).tocsr()

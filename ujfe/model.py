@@ -27,14 +27,26 @@ class ModalResult:
     the same modes on every node (``ux uy uz rx ry rz``, global frame, m and rad);
     ``participation`` (n, 6) share of each DOF direction in the mode's norm Σ M_ii u_i²
     (the diagonal of the mass matrix as weights: non-negative shares that sum to 1).
+    ``shapes`` and ``participation`` are computed on first use, from ``T`` (the model's
+    constraint transformation) and ``mass_diagonal`` (of its unconstrained M).
     """
     omega2: np.ndarray
     frequencies_hz: np.ndarray
     is_zero: np.ndarray
     vectors: np.ndarray
-    shapes: np.ndarray
-    participation: np.ndarray
     free_dofs: int
+    T: sp.csr_matrix
+    mass_diagonal: np.ndarray
+
+    @cached_property
+    def shapes(self) -> np.ndarray:
+        return (self.T @ self.vectors).reshape(-1, 6, self.vectors.shape[1])
+
+    @cached_property
+    def participation(self) -> np.ndarray:
+        weighted = self.mass_diagonal.reshape(-1, 6)[:, :, None] * self.shapes**2
+        shares = weighted.sum(axis=0).T
+        return shares / shares.sum(axis=1, keepdims=True)
 
     @property
     def zero_modes(self) -> int:
@@ -137,13 +149,8 @@ class Model:
             raise InputError(f"modes: an integer >= 1, got {n_modes!r}")
         omega2, vectors = eigen_solve(self.K_reduced, self.M_reduced, n_modes, method)
         is_zero = np.arange(len(omega2)) < self.zero_mode_count
-        u = self.T @ vectors
-        weighted = (self._mass_diagonal[:, None] * u**2).reshape(len(self.mesh.nodes), 6, -1)
-        participation = weighted.sum(axis=0).T
-        participation /= participation.sum(axis=1, keepdims=True)
         return ModalResult(omega2, frequencies_hz(omega2, is_zero), is_zero, vectors,
-                           u.reshape(len(self.mesh.nodes), 6, -1), participation,
-                           self.free_dofs)
+                           self.free_dofs, self.T, self._mass_diagonal)
 
     def _check_node(self, node: int, field: str = "node") -> None:
         if not isinstance(node, (int, np.integer)) or not 0 <= node < len(self.mesh.nodes):
