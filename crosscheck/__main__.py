@@ -14,8 +14,9 @@ for _variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_variable, "1")
 
 from crosscheck.group import GroupOptions
-from crosscheck.report import (DEFAULT_BASELINE, DEFAULT_OUT, GROUPS, compare_with_baseline,
-                               load_baseline, progress, run_group, update_baseline, write_report)
+from crosscheck.report import (DEFAULT_BASELINE, DEFAULT_OUT, GROUP_OPTIONS, GROUPS,
+                               check_out, compare_with_baseline, complete_run, load_baseline,
+                               progress, run_group, update_baseline, write_report)
 from ujfe.cli import OneLineParser
 from ujfe.errors import InputError
 
@@ -63,37 +64,58 @@ def main(argv: list[str] | None = None) -> int:
     names = list(GROUPS) if args.command == "all" else [args.command]
     options = GroupOptions(quick=args.quick, alpha_deg=tuple(args.alpha) if args.alpha else None,
                            cases=tuple(args.case) if args.case else None)
+    complete = {name: complete_run(name, options) for name in names}
     show = args.verbose or sys.stderr.isatty()
     try:
-        validate(options)
-        baseline = None if args.update_baseline else load_baseline(args.baseline)
+        validate(options, names)
+        check_out(args.out)
+        if args.update_baseline and not all(complete.values()):
+            raise InputError("update-baseline: only with the default options (no --quick, "
+                             "--alpha or --case), so that every quantity is recomputed")
+        baseline = load_baseline(args.baseline)
         runs = []
         for index, name in enumerate(names, start=1):
+            if show:
+                sys.stderr.write(f"[{index}/{len(names)}] {name} …\n")
             runs.append(run_group(name, options))
             if show:
                 progress(runs[-1], index, len(names))
     except InputError as error:
         sys.stderr.write(f"{error}\n")
         return 2
+    regression_checks, regressions = compare_with_baseline(runs, baseline, complete)
     if args.update_baseline:
-        path = update_baseline(args.baseline, runs)
-        baseline = load_baseline(args.baseline)
-        if show:
-            sys.stderr.write(f"baseline updated: {path}\n")
-    regression_checks, regressions = compare_with_baseline(runs, baseline,
-                                                           complete=options == GroupOptions())
+        broken = [c.id for r in runs for c in r.result.checks if c.status != "pass"]
+        if broken:
+            sys.stderr.write(f"baseline not updated: {len(broken)} gates do not pass "
+                             f"(first: {broken[0]})\n")
+        else:
+            path = update_baseline(args.baseline, runs)
+            # what moved is still listed in the report, accepted rather than failed
+            regressions["status"] = regressions["status"].replace(
+                {"moved": "accepted", "new": "accepted", "missing": "dropped"})
+            regression_checks = []
+            if show:
+                sys.stderr.write(f"baseline updated: {path}\n")
     summary = write_report(args.out, runs, regression_checks, regressions)
     if show:
-        verdict = "PASS" if summary["passed"] else "FAIL"
+        failing = [c for c in summary["checks"] if c["status"] != "pass"]
+        verdict = "PASS" if summary["passed"] else f"FAIL ({len(failing)} rows, first {failing[0]['id']})"
         sys.stderr.write(f"{verdict}: report in {args.out}/summary.md\n")
     return 0 if summary["passed"] else 1
 
 
-def validate(options: GroupOptions) -> None:
+def validate(options: GroupOptions, names: list[str]) -> None:
     """Reject bad options before any group runs (so nothing is written)."""
     from ujfe.cases import builtin_cases
     from ujfe.kinematics import alpha_from_degrees
 
+    for flag, field in (("--alpha", "alpha_deg"), ("--case", "cases")):
+        readers = [n for n in names if field in GROUP_OPTIONS.get(n, ())]
+        if getattr(options, field) is not None and not readers:
+            raise InputError(f"{flag.lstrip('-')}: an option of the "
+                             f"{[n for n, f in GROUP_OPTIONS.items() if field in f][0]} group, "
+                             f"not of {', '.join(names)}")
     for alpha in options.alpha_deg or ():
         alpha_from_degrees(alpha)
     for case in options.cases or ():

@@ -9,11 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
-import numpy as np
 import pandas as pd
-
-STATUSES = ("pass", "fail", "error")
-
 
 @dataclass(frozen=True)
 class Check:
@@ -62,6 +58,16 @@ def error_row(id: str, group: str, quantity: str, reference: str, reason: str,
                  "error", reason)
 
 
+def error_ratio(check: Check) -> float:
+    """error / tolerance: how much of its tolerance a row used (inf for an error row or a
+    missed exact gate, 0 for a met exact gate)."""
+    if check.status == "error" or check.error is None or not math.isfinite(check.error):
+        return math.inf
+    if check.tolerance > 0:
+        return check.error / check.tolerance
+    return math.inf if check.error > 0 else 0.0
+
+
 def checks_frame(checks: list[Check]) -> pd.DataFrame:
     """The rows as a DataFrame, worst first (errors, then failures, then by error / tolerance)."""
     columns = list(Check.__dataclass_fields__)
@@ -69,12 +75,7 @@ def checks_frame(checks: list[Check]) -> pd.DataFrame:
     if frame.empty:
         return frame
     rank = frame["status"].map({"error": 0, "fail": 1, "pass": 2})
-    error = frame["error"].astype(float)
-    tolerance = frame["tolerance"].astype(float)
-    # error / tolerance; an exact gate (tolerance 0) met exactly ranks as 0, missed as inf
-    exact = np.where(error > 0, math.inf, 0.0)
-    ratio = pd.Series(np.where(tolerance > 0, error / tolerance.where(tolerance > 0), exact),
-                      index=frame.index).fillna(math.inf)
-    return (frame.assign(_rank=rank, _ratio=-ratio)
+    ratio = [-error_ratio(c) for c in checks]
+    return (frame.assign(_rank=rank, _ratio=ratio)
             .sort_values(["_rank", "_ratio"], kind="stable")
             .drop(columns=["_rank", "_ratio"]).reset_index(drop=True))

@@ -27,7 +27,7 @@ matplotlib.use("Agg")
 import pandas as pd  # noqa: E402
 
 from crosscheck.group import GroupOptions, GroupResult  # noqa: E402
-from crosscheck.records import Check, checks_frame, error_row, gate  # noqa: E402
+from crosscheck.records import Check, checks_frame, error_ratio, error_row, gate  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_OUT = ROOT / "reports" / "latest"
@@ -44,6 +44,13 @@ GROUPS = {
     "frf": (("crosscheck.frf",), "damping, FRFs, dynamic stiffness and superelement"),
     "study": (("crosscheck.study",), "the study's Tables 4.3/4.4 and claims C1–C6 beside ours"),
 }
+# the GroupOptions fields each group reads besides ``quick`` (the others it ignores)
+GROUP_OPTIONS = {"kinematics": ("alpha_deg",), "modal": ("cases",)}
+
+
+def complete_run(name: str, options: GroupOptions) -> bool:
+    """Whether ``name`` ran with its default options, computing every baseline quantity."""
+    return not options.quick and all(getattr(options, o) is None for o in GROUP_OPTIONS.get(name, ()))
 
 
 @dataclass
@@ -97,13 +104,24 @@ def load_baseline(directory: Path) -> dict[str, float] | None:
                          f"malformed ({type(error).__name__}: {error})") from None
 
 
+def regression_change(value: float, old: float) -> float:
+    """|new − old| / |old|; for an old value of exactly 0, |new| / ``REGRESSION_ATOL`` × rtol,
+    so that a zero stays gated at ``REGRESSION_ATOL`` absolute."""
+    if old == 0.0:
+        return abs(value) / REGRESSION_ATOL * REGRESSION_RTOL
+    return abs(value - old) / abs(old)
+
+
 def compare_with_baseline(runs: list[GroupRun], baseline: dict[str, float] | None,
-                          complete: bool = True) -> tuple[list[Check], pd.DataFrame]:
-    """Gate rows for the native quantities that moved (or vanished), and their table.
+                          complete: dict[str, bool] | None = None
+                          ) -> tuple[list[Check], pd.DataFrame]:
+    """One gate row per group (the count of native quantities that moved, vanished or are
+    not in the baseline: 0 to pass), one row per moved quantity, and the table of them.
 
     ``baseline`` None (no baseline file) is itself an error row: nothing could be compared.
-    ``complete`` False (a run with non-default options, e.g. other angles or ``--quick``)
-    compares what was computed and does not miss what was not asked for.
+    ``complete[group]`` False (the group ran with non-default options, e.g. other angles or
+    ``--quick``) compares what was computed and neither misses what was not asked for nor
+    counts what the baseline does not hold.
     """
     checks, rows = [], []
     if baseline is None:
@@ -115,31 +133,33 @@ def compare_with_baseline(runs: list[GroupRun], baseline: dict[str, float] | Non
         current = run.result.native
         old = {k: v for k, v in baseline.items() if k.startswith(prefix)}
         # a group that errored, or a partial run, cannot be expected to compute everything
-        expect_all = complete and run.counts.get("error", 0) == 0
-        moved = 0
+        expect_all = (complete or {}).get(run.name, True) and run.counts.get("error", 0) == 0
+        counts = {"moved": 0, "missing": 0, "new": 0}
         for key, value in sorted(current.items()):
             if key not in old:
+                if expect_all:
+                    counts["new"] += 1
                 rows.append({"quantity": key, "baseline": math.nan, "now": value,
                              "rel_change": math.nan, "status": "new"})
                 continue
-            change = abs(value - old[key]) / max(abs(old[key]), REGRESSION_ATOL / REGRESSION_RTOL)
+            change = regression_change(value, old[key])
             if not change <= REGRESSION_RTOL:
-                moved += 1
+                counts["moved"] += 1
                 rows.append({"quantity": key, "baseline": old[key], "now": value,
                              "rel_change": change, "status": "moved"})
                 checks.append(gate(f"baseline.{key}", "baseline", "native quantity", "baseline",
-                                   value, old[key], REGRESSION_RTOL, detail="moved since the baseline"))
-        missing = [k for k in old if k not in current] if expect_all else []
-        if missing:
-            for key in missing:
-                rows.append({"quantity": key, "baseline": old[key], "now": math.nan,
-                             "rel_change": math.nan, "status": "missing"})
-                checks.append(error_row(f"baseline.{key}", "baseline", "native quantity",
-                                        "baseline", "in the baseline but no longer computed"))
-        if not moved and not missing:
-            checks.append(gate(f"baseline.{run.name}", "baseline", "native quantities moved",
-                               "baseline", 0, 0, 0, "abs",
-                               f"{len(current)} quantities within {REGRESSION_RTOL:g} relative"))
+                                   value, old[key], REGRESSION_RTOL, error=change,
+                                   detail="moved since the baseline"))
+        for key in (k for k in old if k not in current) if expect_all else ():
+            counts["missing"] += 1
+            rows.append({"quantity": key, "baseline": old[key], "now": math.nan,
+                         "rel_change": math.nan, "status": "missing"})
+        total = sum(counts.values())
+        checks.append(gate(f"baseline.{run.name}", "baseline",
+                           "native quantities moved, missing or not in the baseline", "baseline",
+                           total, 0, 0, "abs",
+                           f"{len(current)} compared at {REGRESSION_RTOL:g} relative; "
+                           + ", ".join(f"{n} {k}" for k, n in counts.items())))
     return checks, pd.DataFrame(rows, columns=["quantity", "baseline", "now", "rel_change", "status"])
 
 
@@ -173,25 +193,26 @@ def _markdown(frame: pd.DataFrame, rows: int = MD_ROWS) -> str:
     return text
 
 
-def summary_markdown(runs: list[GroupRun], checks: pd.DataFrame, regressions: pd.DataFrame,
-                     meta: dict, tables: dict[str, str], figures: dict[str, str]) -> str:
+def summary_markdown(runs: list[GroupRun], checks: pd.DataFrame, baseline_checks: list[Check],
+                     regressions: pd.DataFrame, meta: dict, tables: dict[str, str],
+                     figures: dict[str, str]) -> str:
     """summary.md: the headline verdict and table first, then one section per group."""
     total = len(checks)
     passed = int((checks["status"] == "pass").sum()) if total else 0
     verdict = "PASS" if meta["passed"] else "FAIL"
-    headline = pd.DataFrame([{
-        "group": r.name, "gates": len(r.result.checks), "pass": r.counts["pass"],
-        "fail": r.counts["fail"], "error": r.counts["error"],
-        "worst error / tolerance": _worst_ratio(r.result.checks), "seconds": round(r.seconds, 1)}
-        for r in runs])
-    baseline_rows = checks[checks["group"] == "baseline"] if total else checks
+    def line(name: str, rows: list[Check], seconds) -> dict:
+        return {"group": name, "gates": len(rows),
+                **{s: sum(c.status == s for c in rows) for s in ("pass", "fail", "error")},
+                "worst error / tolerance": max(map(error_ratio, rows), default=0.0),
+                "seconds": seconds}
+    headline = pd.DataFrame([line(r.name, r.result.checks, round(r.seconds, 1)) for r in runs]
+                            + [line("baseline", baseline_checks, "")])
     lines = [f"# Crosscheck: {verdict} — {passed} of {total} gates pass", "",
              f"Commit `{meta['git_commit']}`, generated {meta['generated']}; "
              + ", ".join(f"{k} {v}" for k, v in meta["versions"].items()) + ".", "",
-             "| | |", "|---|---|",
-             f"| regression baseline | {int((baseline_rows['status'] != 'pass').sum())} native "
-             f"quantities moved or missing (tolerance {REGRESSION_RTOL:g} relative) |", "",
-             headline.to_markdown(index=False, floatfmt=".3g"), ""]
+             headline.to_markdown(index=False, floatfmt=".3g"), "",
+             f"The *baseline* line gates the native (ujfe-only) quantities against "
+             f"`reports/baseline/native.json` at {REGRESSION_RTOL:g} relative.", ""]
     moved = regressions[regressions["status"] != "new"]
     lines += ["## Regressions against the baseline", "",
               _markdown(moved) if len(moved) else "Nothing moved.", ""]
@@ -217,11 +238,25 @@ def summary_markdown(runs: list[GroupRun], checks: pd.DataFrame, regressions: pd
     return "\n".join(lines)
 
 
-def _worst_ratio(checks: list[Check]) -> float:
-    ratios = [math.inf if c.status == "error" or c.error is None else
-              (c.error / c.tolerance if c.tolerance > 0 else (math.inf if c.error > 0 else 0.0))
-              for c in checks]
-    return max(ratios, default=0.0)
+def check_out(out: Path) -> None:
+    """``--out`` must be absent, an empty folder or an earlier report (it is replaced whole),
+    in a writable folder; else InputError before anything runs."""
+    from ujfe.errors import InputError
+
+    out = out.resolve()
+    if out.exists():
+        if not out.is_dir():
+            raise InputError(f"out: a report folder (absent, empty or an earlier report), got "
+                             f"the file {str(out)!r}")
+        entries = list(out.iterdir())
+        if entries and not (out / "summary.json").exists():
+            raise InputError(f"out: a report folder (absent, empty or an earlier report with "
+                             f"summary.json), got {str(out)!r}, which holds other files")
+    parent = out.parent
+    while not parent.exists():
+        parent = parent.parent
+    if not os.access(parent, os.W_OK):
+        raise InputError(f"out: a folder that can be written, got {str(out)!r}")
 
 
 def write_report(out: Path, runs: list[GroupRun], extra_checks: list[Check],
@@ -251,13 +286,19 @@ def write_report(out: Path, runs: list[GroupRun], extra_checks: list[Check],
                 figure.savefig(tmp / f"{name}.png", dpi=110, bbox_inches="tight")
                 figures[name] = f"{name}.png"
         regressions.to_csv(tmp / "regressions.csv", index=False)
-        (tmp / "summary.json").write_text(json.dumps(summary, indent=1, default=_json_value))
-        (tmp / "summary.md").write_text(summary_markdown(runs, frame, regressions, meta,
-                                                         tables_md, figures) + "\n")
+        (tmp / "summary.json").write_text(json.dumps(_finite(summary), indent=1,
+                                                     default=_json_value, allow_nan=False))
+        (tmp / "summary.md").write_text(summary_markdown(runs, frame, extra_checks, regressions,
+                                                         meta, tables_md, figures) + "\n")
         old = out.parent / f".{out.name}.old-{os.getpid()}"
         if out.exists():
             out.rename(old)
-        tmp.rename(out)
+        try:
+            tmp.rename(out)
+        except BaseException:
+            if old.exists():
+                old.rename(out)             # the previous report back in place
+            raise
         shutil.rmtree(old, ignore_errors=True)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
@@ -269,6 +310,18 @@ def _json_value(value):
     if hasattr(value, "item"):
         return value.item()
     raise TypeError(f"not JSON serialisable: {type(value).__name__}")
+
+
+def _finite(value):
+    """Non-finite floats (an infinite relative error, a NaN result) as None: JSON has no
+    Infinity or NaN; the row's status and detail say what happened."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_finite(v) for v in value]
+    return value
 
 
 def update_baseline(directory: Path, runs: list[GroupRun]) -> Path:

@@ -115,10 +115,9 @@ def claims(geometry: str) -> list[dict]:
           bool(counts[0] < counts[1] and counts[0] < counts[2]),
           f"Case I modes by dominant translation X/Y/Z: {counts[0]}/{counts[1]}/{counts[2]}")
     node = model.mesh.named["driving_shaft_node2"]
-    omega = np.sqrt(np.clip(modes.omega2, 0, None)) * ~modes.is_zero
     phi = modes.shapes.reshape(6 * len(model.mesh.nodes), -1)
     freqs = np.linspace(0.5, BAND_HZ, 800)
-    h = frf_modal(omega, phi, response=[6 * node + 1, 6 * node + 2],
+    h = frf_modal(modes.omega, phi, response=[6 * node + 1, 6 * node + 2],
                   excitation=[6 * node + 1, 6 * node + 2], freqs_hz=freqs)
     yy, zz = np.abs(h[:, 0, 0]), np.abs(h[:, 1, 1])
     level = np.abs(20 * np.log10(yy / zz))

@@ -104,6 +104,8 @@ def test_bad_options_are_one_line_exit_2_and_write_nothing(tmp_path, capsys):
     assert capsys.readouterr().err == "alpha: must lie in [0, 90) degrees, got 95\n"
     assert main(["modal", "--case", "case7", "--out", str(out)]) == 2
     assert capsys.readouterr().err.startswith("case: one of case1, case2")
+    assert main(["analytical", "--alpha", "20", "--out", str(out)]) == 2
+    assert capsys.readouterr().err == "alpha: an option of the kinematics group, not of analytical\n"
     assert not out.exists()
 
 
@@ -128,5 +130,55 @@ def test_a_vanished_quantity_fails_only_in_a_complete_run(tmp_path, tiny):
     assert main(["tiny", "--quick", "--out", str(out), "--baseline", str(base)]) == 0
     assert main(["tiny", "--out", str(out), "--baseline", str(base)]) == 1
     row = [c for c in json.loads((out / "summary.json").read_text())["checks"]
-           if c["id"] == "baseline.tiny.one"][0]
-    assert row["status"] == "error" and row["detail"] == "in the baseline but no longer computed"
+           if c["id"] == "baseline.tiny"][0]
+    assert (row["status"], row["value"]) == ("fail", 1.0) and "1 missing" in row["detail"]
+    assert "missing" in (out / "regressions.csv").read_text()
+
+
+def test_a_quantity_not_in_the_baseline_fails_a_complete_run(tmp_path, tiny):
+    out, base = tmp_path / "out", tmp_path / "base"
+    base.mkdir()
+    (base / "native.json").write_text('{"quantities": {}}')
+    assert main(["tiny", "--out", str(out), "--baseline", str(base)]) == 1
+    assert main(["tiny", "--quick", "--out", str(out), "--baseline", str(base)]) == 0
+
+
+def test_update_baseline_refuses_partial_runs_and_lists_what_it_accepts(tmp_path, tiny, capsys):
+    out, base = tmp_path / "out", tmp_path / "base"
+    assert main(["tiny", "--quick", "--update-baseline", "--out", str(out),
+                 "--baseline", str(base)]) == 2
+    assert capsys.readouterr().err == ("update-baseline: only with the default options (no "
+                                       "--quick, --alpha or --case), so that every quantity "
+                                       "is recomputed\n")
+    assert not base.exists() and not out.exists()
+    assert main(["tiny", "--update-baseline", "--out", str(out), "--baseline", str(base)]) == 0
+    tiny["tests.tiny"] = tiny_group(1.0 + 1e-6)
+    assert main(["tiny", "--update-baseline", "--out", str(out), "--baseline", str(base)]) == 0
+    assert "accepted" in (out / "regressions.csv").read_text()
+    assert json.loads((base / "native.json").read_text())["quantities"]["tiny.one"] == 1.0 + 1e-6
+
+
+def test_out_must_not_be_a_folder_of_other_files(tmp_path, capsys):
+    precious = tmp_path / "precious.txt"
+    precious.write_text("keep")
+    assert main(["analytical", "--out", str(tmp_path)]) == 2
+    assert capsys.readouterr().err == (f"out: a report folder (absent, empty or an earlier "
+                                       f"report with summary.json), got '{tmp_path}', which "
+                                       f"holds other files\n")
+    assert main(["analytical", "--out", str(precious)]) == 2
+    assert precious.read_text() == "keep"
+
+
+def test_summary_json_has_no_infinities(tmp_path, tiny):
+    class Infinite:
+        @staticmethod
+        def run(options):
+            result = GroupResult()
+            result.checks.append(gate("tiny.inf", "tiny", "q", "r", 1.0, 0.0, 0.5))
+            return result
+    tiny["tests.tiny"] = Infinite
+    out = tmp_path / "out"
+    assert main(["tiny", "--out", str(out), "--baseline", str(tmp_path / "none")]) == 1
+    row = [c for c in json.loads((out / "summary.json").read_text())["checks"]
+           if c["id"] == "tiny.inf"][0]
+    assert (row["status"], row["error"]) == ("fail", None)

@@ -49,6 +49,11 @@ class ModalResult:
         return shares / shares.sum(axis=1, keepdims=True)
 
     @property
+    def omega(self) -> np.ndarray:
+        """Natural angular frequencies [rad/s], zero modes exactly 0 (as modal sums want)."""
+        return 2.0 * np.pi * self.frequencies_hz
+
+    @property
     def zero_modes(self) -> int:
         return int(self.is_zero.sum())
 

@@ -103,10 +103,9 @@ def drive_point_frf(model: Model, node: int, directions: list[str], freqs_hz: np
     if unknown or not directions:
         raise InputError(f"dof: a comma-separated list of x, y, z, got {','.join(directions)!r}")
     modes = model.modal()
-    omega = np.sqrt(np.clip(modes.omega2, 0.0, None)) * ~modes.is_zero
     phi = modes.shapes.reshape(6 * len(model.mesh.nodes), -1)
     index = [6 * node + DIRECTIONS[d] for d in directions]
-    H = dynamics.frf_modal(omega, phi, index, index, freqs_hz, zeta)
+    H = dynamics.frf_modal(modes.omega, phi, index, index, freqs_hz, zeta)
     table = {"frequency_hz": np.asarray(freqs_hz, float)}
     for k, d in enumerate(directions):
         table[f"abs_H_{d}{d}_m_per_N"] = np.abs(H[:, k, k])
