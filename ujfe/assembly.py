@@ -14,9 +14,14 @@ from ujfe.geometry import Mesh
 DOF_NAMES = ("ux", "uy", "uz", "rx", "ry", "rz")
 
 
+def node_dofs(nodes) -> np.ndarray:
+    """Global DOF indices of nodes: (..., 6) for an array of node ids, (6,) for one."""
+    return 6 * np.asarray(nodes, dtype=int)[..., None] + np.arange(6)
+
+
 def element_dofs(elements: np.ndarray) -> np.ndarray:
     """(n_el, 12) global DOF indices of each element (both nodes, 6 each)."""
-    return (6 * elements[:, :, None] + np.arange(6)).reshape(len(elements), 12)
+    return node_dofs(elements).reshape(len(elements), 12)
 
 
 def scatter_indices(dofs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -52,7 +57,7 @@ def element_matrices(mesh: Mesh, beam: str) -> tuple[np.ndarray, np.ndarray]:
 def support_springs(mesh: Mesh) -> tuple[np.ndarray, np.ndarray]:
     """(global DOF, stiffness) of the elastic supports' springs to ground, global axes."""
     elastic = [s for s in mesh.supports if s.kind == "elastic"]
-    dofs = np.array([6 * s.node + np.arange(6) for s in elastic], dtype=int).reshape(-1)
+    dofs = node_dofs([s.node for s in elastic]).reshape(-1)
     values = np.array([s.stiffness for s in elastic], dtype=float).reshape(-1)
     return dofs, values
 

@@ -56,6 +56,9 @@ def _material(where: str, table: dict, base: Material) -> Material:
 def parameters_from_dict(data: dict) -> JointParameters:
     """JointParameters from the tables of a case file (validated, unknown keys rejected)."""
     _check_keys("", data, TOP_LEVEL)
+    for key in ("name", "description"):
+        if key in data and not isinstance(data[key], str):
+            raise InputError(f"{key}: a string, got {data[key]!r}")
     values: dict = {}
     for section, keys in SECTIONS.items():
         table = data.get(section, {})
@@ -75,9 +78,15 @@ def parameters_from_dict(data: dict) -> JointParameters:
 
 
 def read_case(case: str | Path) -> JointParameters:
-    """Parameters of a built-in case name (``case1`` …) or a TOML file path."""
+    """Parameters of a built-in case name (``case1`` …) or a TOML file path.
+
+    A bare name (no ``.toml`` suffix, no folder) is always a built-in case, so a file of
+    that name in the working folder cannot stand in for it."""
     path = Path(case)
-    if path.suffix != ".toml" and not path.exists():
+    if path.suffix != ".toml" and len(path.parts) == 1:
+        if not CASES_DIR.is_dir():
+            raise InputError(f"case: built-in cases need the source tree's cases/ folder "
+                             f"(install with pip install -e .), got {str(case)!r}")
         if str(case) not in builtin_cases():
             raise InputError(f"case: a TOML file or one of {', '.join(builtin_cases())}, "
                              f"got {str(case)!r}")
@@ -87,7 +96,7 @@ def read_case(case: str | Path) -> JointParameters:
             data = tomllib.load(handle)
     except FileNotFoundError:
         raise InputError(f"case: an existing TOML file or a built-in case name, got {str(case)!r}") from None
-    except tomllib.TOMLDecodeError as error:
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as error:
         raise InputError(f"case: a valid TOML file, {path} is malformed ({error})") from None
     except OSError as error:
         raise InputError(f"case: a readable TOML file, got {str(case)!r} ({error.strerror})") from None

@@ -28,8 +28,9 @@ from ujfe.substructure import drive_point_frf, split_joint
 from ujfe.sweep import frequency_matrix, frequency_sweep, psi_range, sweep_figure
 from ujfe.validation import integer
 
-SEED_CASES = ("case1", "case2", "case3", "case4")
+STUDY_CASES = ("case1", "case2", "case3", "case4")   # Table 4.2 on the canonical geometry
 CASES_BAND_HZ = 100.0
+MAX_POINTS = 100_000      # FRF frequencies: 100,000 × 220 modes of complex sums is 350 MB
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -43,7 +44,7 @@ class OneLineParser(argparse.ArgumentParser):
 def cases_table(beam: str = "timoshenko", band_hz: float = CASES_BAND_HZ) -> pd.DataFrame:
     """The Table 4.3 analogue: every mode in [0, band] Hz of case1–case4, side by side."""
     columns = {}
-    for case in SEED_CASES:
+    for case in STUDY_CASES:
         f = ujfe.load_case(case, beam=beam).modal().frequencies_hz
         columns[case] = pd.Series(f[f <= band_hz])
     table = pd.DataFrame(columns)
@@ -181,7 +182,10 @@ def cmd_frf(args) -> None:
     if not (math.isfinite(args.fmax) and args.fmax > args.fmin):
         raise InputError(f"fmax: a finite frequency > fmin ({args.fmin:g} Hz), "
                          f"got {args.fmax!r}")
-    freqs = frequency_grid(args.fmin, args.fmax, integer("points", args.points, minimum=2))
+    points = integer("points", args.points, minimum=2)
+    if points > MAX_POINTS:
+        raise InputError(f"points: an integer in [2, {MAX_POINTS}], got {points}")
+    freqs = frequency_grid(args.fmin, args.fmax, points)
     if not (math.isfinite(args.damping) and args.damping >= 0.0):
         raise InputError(f"damping: a finite modal damping ratio >= 0 (0.01 = 1 %), "
                          f"got {args.damping!r}")
@@ -299,5 +303,12 @@ def main(argv: list[str] | None = None) -> int:
         args.run(args)
     except InputError as error:
         sys.stderr.write(f"{error}\n")
+        return 2
+    except OSError as error:                 # an output path that cannot be written
+        sys.stderr.write(f"out: a writable path, got {error.filename!r} ({error.strerror})\n")
+        return 2
+    except np.linalg.LinAlgError as error:   # parameters valid one by one, singular together
+        sys.stderr.write(f"model: parameters whose matrices are numerically singular "
+                         f"(extreme values?), {error}\n")
         return 2
     return 0

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
+from ujfe.assembly import node_dofs
 from ujfe.geometry import Mesh
 
 FIXED_BY_SUPPORT = {"clamped": np.arange(6), "pinned": np.arange(3), "elastic": np.arange(0)}
@@ -18,8 +19,8 @@ FIXED_BY_SUPPORT = {"clamped": np.arange(6), "pinned": np.arange(3), "elastic": 
 
 def fixed_dofs(mesh: Mesh) -> np.ndarray:
     """Global DOF indices held at zero by the supports."""
-    return np.array(sorted(6 * s.node + d for s in mesh.supports for d in FIXED_BY_SUPPORT[s.kind]),
-                    dtype=int)
+    return np.array(sorted(node_dofs(s.node)[d] for s in mesh.supports
+                           for d in FIXED_BY_SUPPORT[s.kind]), dtype=int)
 
 
 def constraint_transformation(n_nodes: int, pin_joints, fixed: np.ndarray) -> sp.csr_matrix:
@@ -34,16 +35,16 @@ def constraint_transformation(n_nodes: int, pin_joints, fixed: np.ndarray) -> sp
     axes = np.array([j.axis for j in pin_joints], dtype=float).reshape(-1, 3)
     dependent = np.zeros(n_dofs, dtype=bool)
     dependent[fixed] = True
-    dependent[(6 * pin_nodes[:, None] + np.arange(6)).ravel()] = True
+    pin_dofs = node_dofs(pin_nodes).ravel()
+    dependent[pin_dofs] = True
     column = np.full(n_dofs, -1)
     independent = np.flatnonzero(~dependent)
     column[independent] = np.arange(len(independent))
     beta = len(independent) + np.arange(len(pin_joints))
 
     # pin-end DOF d follows yoke DOF d (all six), rotations also get axis · β
-    pin_dofs = (6 * pin_nodes[:, None] + np.arange(6)).ravel()
-    yoke_cols = column[(6 * yoke_nodes[:, None] + np.arange(6)).ravel()]
-    rot_rows = (6 * pin_nodes[:, None] + 3 + np.arange(3)).ravel()
+    yoke_cols = column[node_dofs(yoke_nodes).ravel()]
+    rot_rows = node_dofs(pin_nodes)[:, 3:].ravel()
     rows = np.concatenate([independent, pin_dofs, rot_rows])
     cols = np.concatenate([np.arange(len(independent)), yoke_cols, np.repeat(beta, 3)])
     vals = np.concatenate([np.ones(len(independent)), np.ones(len(pin_dofs)), axes.ravel()])

@@ -94,13 +94,13 @@ def local_matrices(L, E, G, rho, A, Iy, Iz, J, kappa_y, kappa_z,
     else:
         phi_y = phi_z = np.zeros(n)
     pair = np.array([[1.0, -1.0], [-1.0, 1.0]])
-    lumped_pair = np.array([[2.0, 1.0], [1.0, 2.0]]) / 6.0
+    consistent_pair = np.array([[2.0, 1.0], [1.0, 2.0]]) / 6.0
     K = np.zeros((n, 12, 12))
     M = np.zeros((n, 12, 12))
     K[:, AXIAL[:, None], AXIAL] = _two_node(E * A / L, pair)
     K[:, TORSION[:, None], TORSION] = _two_node(G * J / L, pair)
-    M[:, AXIAL[:, None], AXIAL] = _two_node(rho * A * L, lumped_pair)
-    M[:, TORSION[:, None], TORSION] = _two_node(rho * (Iy + Iz) * L, lumped_pair)
+    M[:, AXIAL[:, None], AXIAL] = _two_node(rho * A * L, consistent_pair)
+    M[:, TORSION[:, None], TORSION] = _two_node(rho * (Iy + Iz) * L, consistent_pair)
     sign = np.outer(XZ_SIGNS, XZ_SIGNS)
     K[:, BENDING_XY[:, None], BENDING_XY] = _bending_stiffness(E * Iz, L, phi_y)
     K[:, BENDING_XZ[:, None], BENDING_XZ] = _bending_stiffness(E * Iy, L, phi_z) * sign

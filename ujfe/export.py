@@ -76,11 +76,3 @@ def export_mtx(model: Model, directory: Path, stem: str) -> list[Path]:
         written.append(target)
     return written
 
-
-def as_jsonable(value):
-    """numpy scalars and arrays to plain Python for json.dumps."""
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, np.generic):
-        return value.item()
-    raise TypeError(f"not JSON serialisable: {type(value).__name__}")

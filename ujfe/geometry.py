@@ -16,6 +16,7 @@ joint with pin 1 along Z and pin 2 along Y.
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -157,9 +158,9 @@ class _MeshBuilder:
         """``n`` elements from node ``start`` to ``end`` (a node id, or a point [m] that gets a
         new node after the interior ones); returns the member's node ids in order."""
         x0 = self.nodes[start]
-        x1 = self.nodes[end] if isinstance(end, int) else np.asarray(end, dtype=float)
+        x1 = self.nodes[end] if isinstance(end, numbers.Integral) else np.asarray(end, dtype=float)
         ids = [start] + [self.node(x0 + (x1 - x0) * k / n) for k in range(1, n)]
-        ids.append(end if isinstance(end, int) else self.node(x1))
+        ids.append(end if isinstance(end, numbers.Integral) else self.node(x1))
         for a, b in zip(ids[:-1], ids[1:]):
             self.elements.append((a, b))
             self.part.append(COMPONENTS.index(part))
@@ -181,7 +182,8 @@ def component_sections(p: JointParameters) -> dict[str, Section]:
 
 def build_mesh(p: JointParameters) -> Mesh:
     """The beam mesh of the joint described by ``p`` (validated parameters)."""
-    ax = joint_axes(math.radians(p.alpha_deg), math.radians(p.psi_deg))
+    # ψ reduced to one turn first: a huge ψ in degrees would lose every digit in radians
+    ax = joint_axes(math.radians(p.alpha_deg), math.radians(math.fmod(p.psi_deg, 360.0)))
     e_in, e_out, pin1, pin2 = ax["input_axis"], ax["output_axis"], ax["pin1"], ax["pin2"]
     # Section orientation (local y): the normal of each yoke's plane, so the yoke width lies
     # along it; the shafts take their yoke's normal, each pin the other shaft's axis.

@@ -7,7 +7,8 @@ Both solvers work on a shifted, inverted pencil M φ = ν (K − σM) φ, ν = 1
   whenever (nearly) all modes are asked for, with
   σ = −√(max_i K_ii / M_ii): the geometric mean of 1 rad²/s² and the stiffest element's scale.
   Why: a direct solve of (K, M) has absolute eigenvalue errors of order ε·ω²_max, which for
-  the seed joint (ω²_max ≈ 5e12 rad²/s²) is a relative error of 1.6e-6 on its 4.1 Hz mode;
+  case1 (ω²_max ≈ 5.35e12 rad²/s²) bounds the relative error of its 4.1 Hz mode only by
+  1.6e-6 (the plain solve was seen 8e-9 to 1.3e-7 off at 1× to 4× meshes);
   the shifted pencil costs the same; dense and sparse agree within 1e-7 relative on the
   24 lowest modes of case1 at 2× the mesh (``tests/test_model.py``).
 - Sparse shift-invert Lanczos (``scipy.sparse.linalg.eigsh``) above it, with the fixed

@@ -9,7 +9,7 @@ import pandas as pd
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from ujfe.assembly import DOF_NAMES, global_matrices
+from ujfe.assembly import DOF_NAMES, global_matrices, node_dofs
 from ujfe.constraints import constraint_transformation, fixed_dofs, reduce
 from ujfe.element import BEAM_THEORIES
 from ujfe.errors import InputError
@@ -177,12 +177,12 @@ class Model:
         f = np.zeros(6 * len(self.mesh.nodes))
         for node, load in loads.items():
             self._check_node(node)
-            f[6 * node:6 * node + 6] += np.asarray(load, dtype=float)
+            f[node_dofs(node)] += np.asarray(load, dtype=float)
         return self.expand(self._stiffness_solver(self.T.T @ f))
 
     def flexibility(self, node: int) -> np.ndarray:
         """6×6 flexibility at ``node`` [m/N, rad/N, m/(N m), rad/(N m)]: column j is the node's
         (u, r) under a unit load j (fx fy fz mx my mz) there, global frame."""
         self._check_node(node)
-        rows = self.T[6 * node:6 * node + 6]
+        rows = self.T[node_dofs(node)]
         return rows @ self._stiffness_solver(rows.T.toarray())

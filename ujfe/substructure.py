@@ -16,7 +16,8 @@ import pandas as pd
 import scipy.sparse as sp
 
 from ujfe import dynamics
-from ujfe.assembly import DOF_NAMES, assemble, element_dofs, element_matrices, support_springs
+from ujfe.assembly import (DOF_NAMES, assemble, element_dofs, element_matrices, node_dofs,
+                           support_springs)
 from ujfe.constraints import reduce
 from ujfe.errors import InputError
 from ujfe.model import Model
@@ -32,7 +33,7 @@ def node_coordinates(model: Model, node: int) -> np.ndarray:
     A pin-end node or a supported DOF has none of its own: InputError naming the node.
     """
     model._check_node(node)
-    rows = model.T[6 * node:6 * node + 6].tocsr()
+    rows = model.T[node_dofs(node)].tocsr()
     if not (np.all(np.diff(rows.indptr) == 1) and np.all(rows.data == 1.0)):
         raise InputError(f"node: a node whose six DOF are free coordinates (not a pin end, not "
                          f"supported), got {node}")
@@ -104,7 +105,11 @@ def drive_point_frf(model: Model, node: int, directions: list[str], freqs_hz: np
         raise InputError(f"dof: a comma-separated list of x, y, z, got {','.join(directions)!r}")
     modes = model.modal()
     phi = modes.shapes.reshape(6 * len(model.mesh.nodes), -1)
-    index = [6 * node + DIRECTIONS[d] for d in directions]
+    index = node_dofs(node)[[DIRECTIONS[d] for d in directions]]
+    held = np.flatnonzero(np.diff(model.T[index].tocsr().indptr) == 0)
+    if held.size:
+        raise InputError(f"node: a node whose requested DOF are not held by a support, got "
+                         f"{node} ({', '.join(directions[k] for k in held)} fixed)")
     H = dynamics.frf_modal(modes.omega, phi, index, index, freqs_hz, zeta)
     table = {"frequency_hz": np.asarray(freqs_hz, float)}
     for k, d in enumerate(directions):

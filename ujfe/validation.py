@@ -22,8 +22,18 @@ MATERIAL_FIELDS = ("E", "density", "poisson")
 PRACTICAL_ALPHA_DEG = 40.0
 
 
+MAX_DOFS = 500_000     # 6 per node; the 100,312-DOF benchmark model took 370 MB
+
+
 def _is_number(value) -> bool:
     return isinstance(value, numbers.Real) and not isinstance(value, bool)
+
+
+def _finite(value) -> bool:
+    try:
+        return math.isfinite(value)
+    except OverflowError:                 # an integer too large for a float
+        return False
 
 
 def number(field: str, value, *, low: float = 0.0, low_open: bool = True,
@@ -34,7 +44,7 @@ def number(field: str, value, *, low: float = 0.0, low_open: bool = True,
         allowed = f"a positive finite number{what}"
     else:
         allowed = f"a finite number in {lo}{low:g}, {'inf' if high == math.inf else f'{high:g}'}{hi}{what}"
-    if not _is_number(value) or not math.isfinite(value):
+    if not _is_number(value) or not _finite(value):
         raise InputError(f"{field}: {allowed}, got {value!r}")
     inside = ((value > low) if low_open else (value >= low)) and \
              ((value < high) if high_open else (value <= high))
@@ -69,9 +79,14 @@ def validate_parameters(p) -> None:
         number(f"{where}.E", material.E, what=" [Pa]")
         number(f"{where}.density", material.density, what=" [kg/m^3]")
         number(f"{where}.poisson", material.poisson, low_open=False, high=0.5)
-    for key, name in MESH_FIELDS.items():
-        integer(f"mesh.{key}", getattr(p, name), minimum=2 if key == "cross_pin" else 1,
-                even=key == "cross_pin")
+    counts = {key: integer(f"mesh.{key}", getattr(p, name), minimum=2 if key == "cross_pin" else 1,
+                           even=key == "cross_pin") for key, name in MESH_FIELDS.items()}
+    # the study's node count: shafts, four yoke branches, two pins and the three shared nodes
+    dofs = 6 * (counts["input_shaft"] + counts["output_shaft"] + 4 * counts["yoke_branch"]
+                + 2 * counts["cross_pin"] + 3)
+    if dofs > MAX_DOFS:
+        raise InputError(f"mesh: at most {MAX_DOFS} DOF (6 per node) in all, got {dofs} from "
+                         f"{', '.join(f'{k} = {v}' for k, v in counts.items())}")
     for end in ("input_end", "output_end"):
         if getattr(p, end) not in SUPPORT_KINDS:
             raise InputError(f"supports.{end}: one of {', '.join(SUPPORT_KINDS)}, "
