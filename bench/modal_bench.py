@@ -1,6 +1,6 @@
 """Modal benchmark (not a test): prints JSON with wall times and peak memory.
 
-(a) the seed-size model (case1, 220 free DOF): mesh, assemble, constrain, count the zero
+(a) the seed-size model (case1 at the study's 5/5/5/4 mesh, 220 free DOF): mesh, assemble, constrain, count the zero
     modes and solve all modes (``Model(params).modal()``, the case file read beforehand),
     beside a bare ``scipy.linalg.eigh`` of the same run's final matrices (median of repeats);
 (b) refined case1 models up to >= 100,000 free DOF: assembly (mesh + element matrices +
@@ -9,27 +9,31 @@
     ``Model.modal``, and a bare ``scipy.sparse.linalg.eigsh`` (shift-invert, same shift) on the
     same matrices; each size in a fresh process so its peak RSS is its own.
 
-Run: ``OPENBLAS_NUM_THREADS=1 python bench/modal_bench.py [--max-refine 440]`` (one BLAS
-thread, as ``python -m crosscheck`` uses; with two, the small dense solves were 3–6× slower
-on this 2-core machine under load).
+Run: ``python bench/modal_bench.py [--max-refine 440]`` (one BLAS thread unless
+OPENBLAS_NUM_THREADS says otherwise, as ``python -m crosscheck``; with two, the small dense
+solves were 3–6× slower on this 2-core machine under load).
 """
 from __future__ import annotations
 
 import argparse
 import json
 import multiprocessing
+import os
 import platform
 import resource
 import statistics
 import time
 
-import numpy as np
-import scipy
-import scipy.linalg as sla
-import scipy.sparse.linalg as spla
+# one BLAS thread, as python -m crosscheck uses, unless the caller set it; before numpy loads
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import ujfe
-from ujfe.modal import SPARSE_SHIFT
+import numpy as np  # noqa: E402
+import scipy  # noqa: E402
+import scipy.linalg as sla  # noqa: E402
+import scipy.sparse.linalg as spla  # noqa: E402
+
+import ujfe  # noqa: E402
+from ujfe.modal import SPARSE_SHIFT  # noqa: E402
 
 
 def _timed(fn):
@@ -90,7 +94,10 @@ def main() -> None:
         queue = context.Queue()
         process = context.Process(target=_refined, args=(refine, queue))
         process.start()
-        report["refined"].append(queue.get())
+        try:
+            report["refined"].append(queue.get(timeout=1800))
+        except Exception:                     # the child died (out of memory, killed)
+            report["refined"].append({"refine": refine, "failed": f"exit code {process.exitcode}"})
         process.join()
     print(json.dumps(report, indent=1))
 
