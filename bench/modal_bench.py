@@ -1,7 +1,8 @@
 """Modal benchmark (not a test): prints JSON with wall times and peak memory.
 
-(a) the seed-size model (case1 at the study's 5/5/5/4 mesh, 220 free DOF): mesh, assemble, constrain, count the zero
-    modes and solve all modes (``Model(params).modal()``, the case file read beforehand),
+(a) the seed-size model (case1 at the study's 5/5/5/4 mesh, 220 free DOF): mesh, assemble,
+    constrain, count the zero modes and solve all modes (``Model(params).modal()``, the case
+    file read beforehand),
     beside a bare ``scipy.linalg.eigh`` of the same run's final matrices (median of repeats);
 (b) refined case1 models up to >= 100,000 free DOF: assembly (mesh + element matrices +
     COO->CSR + constraint transformation + reduction + zero-mode count; the second one in
