@@ -65,12 +65,21 @@ def beam_rows(result: GroupResult) -> None:
             records.append({"family": family, "mode": mode, "ujfe_hz": value,
                             "closed_form_hz": exact, "rel_error": check.error})
 
+    # bending modes by position, not by nearest value: a missing or spurious mode shifts them.
+    # A circular shaft bends alike in y and z, so its spectrum starts with pairs (the first
+    # torsional and axial modes lie far above the fourth bending pair).
     euler = bending_hz(CANTILEVER_BETA_L[:4], E, SHAFT.Iz, RHO, SHAFT.A, LENGTH)
-    compare("cantilever.bending", nearest(_classical(100, CLAMPED_END, 12), euler), euler, 1e-6,
-            "100 Euler–Bernoulli elements, no rotary inertia")
+    cantilever = _classical(100, CLAMPED_END, 8)
+    compare("cantilever.bending", cantilever[0::2], euler, 1e-6,
+            "100 Euler–Bernoulli elements, no rotary inertia; modes 1, 3, 5, 7 of the spectrum "
+            f"(their partners within {np.max(np.abs(cantilever[1::2] / cantilever[0::2] - 1)):.0e})")
     free = bending_hz(FREE_FREE_BETA_L[:4], E, SHAFT.Iz, RHO, SHAFT.A, LENGTH)
-    compare("free_free.bending", nearest(_classical(100, [], 20), free), free, 1e-6,
-            "100 elements, after 6 rigid-body modes")
+    free_free = _classical(100, [], 14)
+    result.checks.append(gate(f"{GROUP}.free_free.rigid_modes", GROUP, "modes below 1e-3 of the "
+                              "first bending mode", "6 rigid-body modes",
+                              int(np.sum(free_free < 1e-3 * free[0])), 6, 0, "abs"))
+    compare("free_free.bending", free_free[6::2], free, 1e-6,
+            "100 elements; modes 7, 9, 11, 13 of the spectrum, after the 6 rigid-body modes")
     bars = _classical(200, CLAMPED_END, 60)
     for family, modulus in (("torsion", G), ("axial", E)):
         exact = clamped_free_bar_hz(3, modulus, RHO, LENGTH)

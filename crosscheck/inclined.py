@@ -109,7 +109,7 @@ def run_configuration(config: Configuration, levels_wanted, n_gated: int,
     # above the baseline's 1e-9; the sparse solution of 8x is bit-identical across them
     out["native"] = native_values(config.label, levels[-1:], [])
     if exudyn_missing:
-        out["checks"] = modal._modal_failure_rows(config.label, exudyn_missing)
+        out["checks"] = modal.modal_failure_rows(config.label, exudyn_missing)
     else:
         try:
             for modes in levels:
@@ -120,7 +120,7 @@ def run_configuration(config: Configuration, levels_wanted, n_gated: int,
             out["table"] = table
             out["summary"] = summary_row(config, table, levels)
         except Exception as failure:  # an engine raising is reported, never passed
-            out["checks"] = modal._modal_failure_rows(config.label, modal._reason(failure))
+            out["checks"] = modal.modal_failure_rows(config.label, modal.reason(failure))
     timing = {"case": config.case, "alpha_deg": config.alpha_deg, "psi_deg": config.psi_deg}
     for level in levels:
         for key, seconds in level.seconds.items():
@@ -178,15 +178,15 @@ def run(options: GroupOptions) -> GroupResult:
     else:
         wanted = configurations(cases, ALPHAS_DEG, PSIS_DEG)
         levels, n_gated = modal.LEVELS, modal.GATED_MODES
-    missing = modal._exudyn_available()
+    missing = modal.exudyn_available()
     result = GroupResult()
     tables, summaries, convergence, timings = {}, [], [], []
     for config in wanted:
         try:
             outcome = run_configuration(config, levels, n_gated, missing)
         except Exception as failure:  # ujfe itself raising: reported, never passed
-            result.checks += modal._modal_failure_rows(config.label,
-                                                       f"ujfe: {modal._reason(failure)}")
+            result.checks += modal.modal_failure_rows(config.label,
+                                                       f"ujfe: {modal.reason(failure)}")
             continue
         result.checks += outcome["checks"]
         result.native.update(outcome["native"])

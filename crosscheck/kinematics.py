@@ -55,7 +55,8 @@ PIN_ROWS = {"theta": ("output angle theta [rad]", PIN_THETA_TOL, "abs"),
 EXU_ROWS = {"theta": ("output angle theta(t) [rad]", EXU_THETA_TOL, "abs"),
             "speed": ("output speed theta'(t) [rad/s]", EXU_SPEED_TOL, "rel"),
             "mean_speed": ("mean output speed [rad/s]", EXU_MEAN_SPEED_TOL, "rel")}
-TORQUE_ROWS = {"driving_torque": ("input torque at constant speed [N m]", TORQUE_TOL, "abs")}
+TORQUE_ROWS = {"driving_torque": ("input torque at constant speed / (I psi'^2) [-]",
+                                   TORQUE_TOL, "abs")}
 
 # Output shaft of the canonical geometry (REFERENCE.md §2): steel, 1 m, Ø 10 mm [kg, m]
 OUTPUT_RADIUS = 0.005
@@ -241,8 +242,9 @@ def _torque_check(alpha_deg: float, sampling: Sampling) -> Check:
     diff = np.abs(closed - engine)
     k = int(np.argmax(diff))
     quantity, tolerance, kind = TORQUE_ROWS["driving_torque"]
+    # value and expected normalised by I ψ'², so that error = |value − expected| as "abs" says
     return gate(_id(alpha_deg, "pinocchio", "driving_torque"), GROUP, quantity, "pinocchio",
-                closed[k], engine[k], tolerance, kind, error=diff[k] / scale,
+                closed[k] / scale, engine[k] / scale, tolerance, kind,
                 detail=(f"max |dtau| / (I psi'^2) over {len(psi)} samples at 3000 rpm, "
                         f"I = {OUTPUT_AXIAL_INERTIA:.4g} kg m^2, "
                         f"worst at psi={math.degrees(psi[k]):.1f} deg; "

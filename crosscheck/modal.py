@@ -531,7 +531,7 @@ def convergence_figure(convergence: pd.DataFrame, level_names: list[str]):
 # the group
 
 
-def _modal_failure_rows(case: str, reason: str) -> list:
+def modal_failure_rows(case: str, reason: str) -> list:
     """What the modal part of a case reports when an engine could not run: error rows."""
     return [error_row(f"{GROUP}.{case}.mechanism_count", GROUP,
                       "zero-frequency (mechanism) modes", REFERENCE, reason, 0.0, "abs"),
@@ -540,18 +540,18 @@ def _modal_failure_rows(case: str, reason: str) -> list:
                       FREQUENCY_TOLERANCE)]
 
 
-def _static_failure_rows(case: str, reason: str) -> list:
+def static_failure_rows(case: str, reason: str) -> list:
     """What the static part of a case reports when an engine could not run: an error row."""
     return [error_row(f"{GROUP}.{case}.static.flexibility", GROUP,
                       "flexibility at the cross centre", REFERENCE, reason,
                       FLEXIBILITY_TOLERANCE)]
 
 
-def _reason(failure: Exception) -> str:
+def reason(failure: Exception) -> str:
     return f"{type(failure).__name__}: {failure}"
 
 
-def _exudyn_available() -> str | None:
+def exudyn_available() -> str | None:
     """None when exudyn imports, else the reason it does not."""
     try:
         import exudyn  # noqa: F401
@@ -574,8 +574,8 @@ def run_case(case: str, levels_wanted: tuple[int, ...], n_gated: int,
     statics = [ujfe_flexibility(case, level) for level in levels_wanted]
     out["native"] = native_values(case, levels, statics)
     if exudyn_missing:
-        out["checks"] = (_modal_failure_rows(case, exudyn_missing)
-                         + _static_failure_rows(case, exudyn_missing))
+        out["checks"] = (modal_failure_rows(case, exudyn_missing)
+                         + static_failure_rows(case, exudyn_missing))
     else:
         try:
             for modes in levels:
@@ -584,14 +584,14 @@ def run_case(case: str, levels_wanted: tuple[int, ...], n_gated: int,
                 case, track_modes(levels, n_gated), levels)
             out["checks"] += [mechanism_row(case, levels)] + checks
         except Exception as failure:  # an engine raising is reported, never passed
-            out["checks"] += _modal_failure_rows(case, _reason(failure))
+            out["checks"] += modal_failure_rows(case, reason(failure))
         try:
             for flex in statics:
                 add_exudyn_flexibility(flex)
             checks, out["flexibility"] = flexibility_rows(case, statics)
             out["checks"] += checks
         except Exception as failure:
-            out["checks"] += _static_failure_rows(case, _reason(failure))
+            out["checks"] += static_failure_rows(case, reason(failure))
     timing = {"case": case}
     for part in levels + statics:
         for key, seconds in part.seconds.items():
@@ -611,16 +611,16 @@ def run(options: GroupOptions) -> GroupResult:
         ujfe.read_case(case)  # a bad case name is bad input (InputError), not an engine failure
     levels = QUICK_LEVELS if options.quick else LEVELS
     n_gated = QUICK_GATED_MODES if options.quick else GATED_MODES
-    missing = _exudyn_available()
+    missing = exudyn_available()
     result = GroupResult()
     per_case, convergence, flexibility, timings = {}, [], [], []
     for case in cases:
         try:
             outcome = run_case(case, levels, n_gated, missing)
         except Exception as failure:  # ujfe itself raising: reported for both parts
-            reason = f"ujfe: {_reason(failure)}"
-            result.checks += (_modal_failure_rows(case, reason)
-                              + _static_failure_rows(case, reason))
+            reason = f"ujfe: {reason(failure)}"
+            result.checks += (modal_failure_rows(case, reason)
+                              + static_failure_rows(case, reason))
             continue
         result.checks.extend(outcome["checks"])
         result.native.update(outcome["native"])
