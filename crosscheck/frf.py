@@ -4,12 +4,19 @@ Gates (REFERENCE.md §4 rows):
 
 * modal superposition against the direct sparse solve, every mode kept, same (Rayleigh)
   damping: within ``MODAL_VS_DIRECT`` relative;
-* the two shafts coupled through the joint's exact dynamic stiffness D(ω) reproduce the full
-  model's FRFs within ``COUPLED_TOLERANCE`` relative;
+* the two shafts coupled through the joint's exact dynamic stiffness D(ω) (in extended
+  precision) reproduce the full model's FRFs within ``COUPLED_TOLERANCE`` relative;
 * the shafts plus the Craig–Bampton superelement reproduce the full model's frequencies below
-  200 Hz within 0.1 % with the smallest N of fixed-interface modes that achieves it (reported);
+  200 Hz within 0.1 % with the smallest N of fixed-interface modes that achieves it (the true
+  minimum: bisection over every N, confirmed at N and N − 1; reported);
 * FRF peak frequencies at the driving shaft's second node (X, Y, Z, 1 % modal damping) match
-  the exudyn eigenfrequencies of the modal cross-check (Richardson-extrapolated) within 0.1 %.
+  the exudyn eigenfrequencies of the modal cross-check (Richardson-extrapolated) within 0.1 %,
+  peaks and modes paired one to one, and every mode with a significant drive-point
+  participation shows up as a peak (``peak_rows``).
+
+The FRF sweeps (``frequency_grid``) are 400 equally spaced points over 1–200 Hz plus every
+natural frequency of the model below 200 Hz: at 1 % damping a resonance is 0.08 Hz wide at
+4.14 Hz, far narrower than the 0.5 Hz spacing, and the FRF errors peak there.
 
 Relative FRF errors are norm-wise per DOF pair: max over frequency of |H − H_ref| divided by
 max over frequency of |H_ref| — pointwise ratios are meaningless at anti-resonances, where
@@ -17,12 +24,13 @@ max over frequency of |H_ref| — pointwise ratios are meaningless at anti-reson
 """
 from __future__ import annotations
 
+from dataclasses import replace
 from functools import lru_cache
 
 import numpy as np
 import pandas as pd
-import scipy.sparse.linalg as spla
 from matplotlib.figure import Figure
+from scipy.optimize import linear_sum_assignment
 from scipy.signal import find_peaks
 
 import ujfe
@@ -35,18 +43,21 @@ from ujfe.substructure import DIRECTIONS, node_coordinates, split_joint
 GROUP = "frf"
 CASES = ("case1", "seed1")
 BAND_HZ = 200.0
-FREQUENCIES = np.linspace(1.0, BAND_HZ, 400)      # Hz; f = 0 is singular with mechanisms
+UNIFORM_HZ = np.linspace(1.0, BAND_HZ, 400)      # Hz; f = 0 is singular with mechanisms
 MODAL_VS_DIRECT = 1e-6
 COUPLED_TOLERANCE = 1e-8
 CB_TOLERANCE = 1e-3
 PEAK_TOLERANCE = 1e-3
 PEAK_GRID = np.linspace(0.5, BAND_HZ, 40001)      # Hz, 5 mHz steps, refined by a parabola
-MAX_CB_MODES = 200
+PARTICIPATION_FRACTION = 1e-3  # drive-point |φ|², relative to the band's largest (any of x, y, z)
 CHECKS = [
     ("frf.CASE.modal_vs_direct.DD", "modal superposition vs direct solve, node 2 of the driving shaft"),
     ("frf.CASE.dynamic_stiffness.DD", "shafts + D(ω) vs the full model"),
     ("frf.CASE.craig_bampton", "shafts + Craig–Bampton: frequencies < 200 Hz within 0.1 %, N reported"),
-    ("frf.case1.peak.D.K", "FRF peak vs exudyn eigenfrequency (modal cross-check), 0.1 %"),
+    ("frf.case1.peak.D.K", "FRF peak vs exudyn eigenfrequency (modal cross-check), 0.1 %, "
+                           "peaks and modes paired one to one"),
+    ("frf.case1.peak.D.count", "every significantly participating exudyn mode (group) below "
+                               "200 Hz shows up as a peak"),
 ]
 
 
@@ -66,75 +77,136 @@ def driving_node_coordinates(model: ujfe.Model) -> np.ndarray:
     return node_coordinates(model, model.mesh.named["driving_shaft_node2"])[:3]
 
 
+def frequency_grid(modes) -> np.ndarray:
+    """``UNIFORM_HZ`` merged with every (non-zero) natural frequency below ``BAND_HZ`` [Hz] of
+    ``modes`` (a model's ``ModalResult``, every mode), sorted and unique."""
+    f = modes.frequencies_hz
+    return np.unique(np.concatenate([UNIFORM_HZ, f[(f > 0.0) & (f < BAND_HZ)]]))
+
+
 def modal_vs_direct(case: str, result: GroupResult) -> dict:
     model = ujfe.load_case(case)
     a, b = rayleigh(model)
     modes = model.modal()
-    omega = np.sqrt(np.clip(modes.omega2, 0.0, None)) * ~modes.is_zero
+    omega = modes.omega
+    freqs = frequency_grid(modes)
     # Rayleigh damping is classical: mode r has ζ_r = a / 2ω_r + b ω_r / 2 (the zero modes'
     # mass-proportional term has no ratio: their term stays −φφ/Ω² with a·iΩ added below)
     zeta = np.divide(a, 2 * omega, out=np.zeros_like(omega), where=omega > 0) + b * omega / 2
     dofs = driving_node_coordinates(model)
-    H_modal = _modal_with_rigid_damping(omega, modes.vectors, dofs, zeta, a)
+    H_modal = _modal_with_rigid_damping(omega, modes.vectors, dofs, zeta, a, freqs)
     C = dynamics.rayleigh_damping(model.M_reduced, model.K_reduced, a, b)
-    H_direct = dynamics.frf_direct(model.M_reduced, model.K_reduced, C, dofs, dofs, FREQUENCIES)
+    H_direct = dynamics.frf_direct(model.M_reduced, model.K_reduced, C, dofs, dofs, freqs)
     errors = norm_error(H_modal, H_direct)
+    n_res = len(freqs) - len(UNIFORM_HZ)
     for i, d in enumerate("xyz"):
         result.checks.append(gate(
             f"{GROUP}.{case}.modal_vs_direct.{d}{d}", GROUP, "receptance, norm-wise relative",
             "direct sparse solve", float(errors[i, i]), 0.0, MODAL_VS_DIRECT, "abs",
-            f"all {len(omega)} modes, Rayleigh a = {a:.4g} 1/s, b = {b:.4g} s, 1–200 Hz"))
-    return {"model": model, "rayleigh": (a, b), "dofs": dofs, "H": H_direct}
+            f"all {len(omega)} modes, Rayleigh a = {a:.4g} 1/s, b = {b:.4g} s, "
+            f"{len(UNIFORM_HZ)} points over 1–200 Hz + the {n_res} natural frequencies below "
+            f"200 Hz"))
+    return {"model": model, "modes": modes, "rayleigh": (a, b), "dofs": dofs, "H": H_direct,
+            "freqs": freqs}
 
 
-def _modal_with_rigid_damping(omega, vectors, dofs, zeta, a) -> np.ndarray:
+def _modal_with_rigid_damping(omega, vectors, dofs, zeta, a, freqs) -> np.ndarray:
     """Modal sum with Rayleigh damping, the zero modes getting their −Ω² + i a Ω term."""
-    W = 2 * np.pi * FREQUENCIES[:, None]
+    W = 2 * np.pi * freqs[:, None]
     den = omega**2 - W**2 + 2j * zeta * omega * W + 1j * a * W * (omega == 0)
     phi = vectors[dofs]
     return np.einsum("ir,jr,fr->fij", phi, phi, 1.0 / den)
 
 
 def coupled_through_dynamic_stiffness(case: str, base: dict, result: GroupResult) -> None:
-    model, dofs = base["model"], base["dofs"]
+    """Shafts + the joint's D(ω), in extended precision (``extended=True``), against the full
+    model's direct solve. The detail also gives the error against the full model with its
+    parts summed in extended precision (the system the coupling solves, unrounded) and how far
+    the double-precision full model itself is from that: at case1's 4.14 Hz resonance the
+    rounding of its assembled interface entries alone moves its FRF by ~8e-9 of the gate's
+    1e-8, the floor of this comparison (docs/dynamics.md, "Accuracy")."""
+    model, dofs, freqs = base["model"], base["dofs"], base["freqs"]
+    a, b = base["rayleigh"]
     split = split_joint(model)
-    M_j, K_j, C_j = split.joint_matrices(base["rayleigh"])
-    M_s, K_s, C_s = split.shaft_matrices(base["rayleigh"])
-    D = dynamics.dynamic_stiffness(M_j, K_j, C_j, np.arange(12), FREQUENCIES)
+    M_j, K_j, C_j = split.joint_matrices((a, b))
+    M_s, K_s, C_s = split.shaft_matrices((a, b))
+    D = dynamics.dynamic_stiffness(M_j, K_j, C_j, np.arange(12), freqs, extended=True)
     position = {c: k for k, c in enumerate(split.shafts)}
     shaft_dofs = [position[c] for c in dofs]
-    H = dynamics.frf_coupled(M_s, K_s, C_s, np.arange(12), D, shaft_dofs, shaft_dofs, FREQUENCIES)
+    H = dynamics.frf_coupled(M_s, K_s, C_s, np.arange(12), D, shaft_dofs, shaft_dofs, freqs)
     errors = norm_error(H, base["H"])
+    # the full model with its two parts summed without rounding (Rayleigh C part by part)
+    ld = np.longdouble
+    M_x, K_x, C_x = (P_j.astype(ld) + P_s.astype(ld) for P_j, P_s in (
+        (split.M_joint, split.M_shafts), (split.K_joint, split.K_shafts),
+        (dynamics.rayleigh_damping(split.M_joint, split.K_joint, a, b),
+         dynamics.rayleigh_damping(split.M_shafts, split.K_shafts, a, b))))
+    H_exact = dynamics.frf_direct(M_x, K_x, C_x, dofs, dofs, freqs)
+    against_exact = norm_error(H, H_exact)
+    floor = norm_error(base["H"], H_exact)
     for i, d in enumerate("xyz"):
         result.checks.append(gate(
             f"{GROUP}.{case}.dynamic_stiffness.{d}{d}", GROUP, "receptance, norm-wise relative",
             "full model, direct solve", float(errors[i, i]), 0.0, COUPLED_TOLERANCE, "abs",
             f"shafts ({len(split.shafts)} coordinates) + D(ω) 12×12 of the joint "
-            f"({len(split.joint) - 12} interior coordinates)"))
+            f"({len(split.joint) - 12} interior coordinates), D in extended precision; "
+            f"{against_exact[i, i]:.1e} against the parts summed in extended precision, which "
+            f"the double full model is {floor[i, i]:.1e} off"))
 
 
 def craig_bampton_modes(case: str, base: dict, result: GroupResult) -> None:
-    model = base["model"]
-    full = model.modal()
+    """The smallest N of fixed-interface modes with every elastic frequency below 200 Hz
+    within ``CB_TOLERANCE``. Found by bisection over N on truncations of the superelement with
+    every interior mode (the first N of its modes are the N-mode superelement): the coupled
+    model is a Rayleigh–Ritz projection of the full one onto subspaces nested in N, so each of
+    its frequencies only falls towards the full model's as N grows and the error is monotone
+    in N. The answer is then confirmed with ``dynamics.craig_bampton`` itself at N and N − 1
+    (and N moved, one at a time, should they disagree), so the reported N is the true minimum
+    and both reported errors are those of the function's own superelements."""
+    model, full = base["model"], base["modes"]
     target = full.frequencies_hz[~full.is_zero]
     target = target[target < BAND_HZ]
     split = split_joint(model)
     M_j, K_j, _ = split.joint_matrices()
     M_s, K_s, _ = split.shaft_matrices()
-    worst, n_modes = np.inf, 0
-    for n_modes in range(0, MAX_CB_MODES + 1, 5):
-        cb = dynamics.craig_bampton(M_j, K_j, np.arange(12), n_modes)
+    n_interior = len(split.joint) - 12
+
+    def error(cb: dynamics.CraigBampton) -> float:
         M, K = dynamics.couple_superelement(M_s, K_s, np.arange(12), cb)
         omega2 = eigen_solve(K, M, model.zero_mode_count + len(target) + 4)[0]
         f = np.sqrt(np.clip(omega2[model.zero_mode_count:], 0, None)) / (2 * np.pi)
-        worst = float(np.max(np.abs(f[:len(target)] - target) / target))
-        if worst <= CB_TOLERANCE:
-            break
+        return float(np.max(np.abs(f[:len(target)] - target) / target))
+
+    def own(n: int) -> float:
+        return error(dynamics.craig_bampton(M_j, K_j, np.arange(12), n)) if n >= 0 else np.inf
+
+    every = dynamics.craig_bampton(M_j, K_j, np.arange(12), n_interior)
+
+    def truncated(n: int) -> float:
+        m = 12 + n
+        return error(replace(every, M=every.M[:m, :m], K=every.K[:m, :m], T=every.T[:, :m],
+                             fixed_interface_hz=every.fixed_interface_hz[:n]))
+
+    failing, passing = -1, n_interior          # N = −1 stands for "fails"
+    if truncated(n_interior) <= CB_TOLERANCE:
+        while passing - failing > 1:
+            middle = (failing + passing) // 2
+            if truncated(middle) <= CB_TOLERANCE:
+                passing = middle
+            else:
+                failing = middle
+    n_modes = passing
+    worst, previous = own(n_modes), own(n_modes - 1)
+    while worst > CB_TOLERANCE and n_modes < n_interior:
+        n_modes, previous, worst = n_modes + 1, worst, own(n_modes + 1)
+    while previous <= CB_TOLERANCE:
+        n_modes, worst, previous = n_modes - 1, previous, own(n_modes - 2)
+    below = f"; N − 1 = {n_modes - 1}: {previous:.2e}" if n_modes else ""
     result.checks.append(gate(
         f"{GROUP}.{case}.craig_bampton", GROUP, "max relative frequency error below 200 Hz",
         "full model", worst, 0.0, CB_TOLERANCE, "abs",
-        f"N = {n_modes} fixed-interface modes (searched in steps of 5 up to {MAX_CB_MODES}); "
-        f"{len(target)} elastic modes below {BAND_HZ:g} Hz"))
+        f"N = {n_modes} fixed-interface modes, the smallest that passes (bisection over N, "
+        f"confirmed at N and N − 1){below}; {len(target)} elastic modes below {BAND_HZ:g} Hz"))
     result.native[f"{GROUP}.{case}.craig_bampton_modes"] = float(n_modes)
 
 
@@ -159,15 +231,16 @@ def node_at(model: ujfe.Model, point: np.ndarray) -> int:
     return node
 
 
-def frf_peaks(model: ujfe.Model, node: int) -> dict[str, np.ndarray]:
+def frf_peaks(model: ujfe.Model, node: int, modes=None) -> dict[str, np.ndarray]:
     """Resonance peaks [Hz] of the drive-point receptance H_dd at ``node``, d = x, y, z, 1 %
     modal damping: the peaks of its quadrature part −Im H (a drive-point receptance's
     imaginary part is negative at every resonance), located on ``PEAK_GRID`` and refined by a
     parabola in log(−Im H). Quadrature picking, standard in modal testing, because the
     magnitude peaks are pulled off the natural frequency by the other modes' (mostly real)
-    background: by up to 1.0e-3 here, against 5.5e-5 for the quadrature peaks (case1, 8×)."""
-    modes = model.modal()
-    omega = np.sqrt(np.clip(modes.omega2, 0.0, None)) * ~modes.is_zero
+    background: by up to 1.0e-3 here, against 5.5e-5 for the quadrature peaks (case1, 8×).
+    ``modes``: ``model.modal()`` (every mode), solved here when None."""
+    modes = model.modal() if modes is None else modes
+    omega = modes.omega
     index = [6 * node + DIRECTIONS[d] for d in "xyz"]
     H = dynamics.frf_modal(omega, modes.shapes.reshape(6 * len(model.mesh.nodes), -1),
                            index, index, PEAK_GRID)
@@ -183,38 +256,122 @@ def frf_peaks(model: ujfe.Model, node: int) -> dict[str, np.ndarray]:
     return peaks
 
 
+def mode_groups(reference_hz: np.ndarray, shapes: np.ndarray) -> list[dict]:
+    """The exudyn modes as groups of (near-)degenerate modes, each group one expected peak.
+
+    ``reference_hz`` the exudyn frequencies, ``shapes`` (3, m) the drive-point translations
+    x, y, z of the matching (finest-level) ujfe modes, M-normalised. A group is consecutive
+    modes within ``modal.DEGENERATE_GAP`` (1e-3, relative) of each other — in practice the
+    shafts' Y/Z bending pairs (4.14494/4.14492 Hz, …), a thousand times closer than the 2 %
+    half-power bandwidth at 1 % damping, so they resonate as one peak. Within a degenerate
+    pair the solver may return any rotation of the two shapes, mixing Y and Z: each mode then
+    participates in both directions, yet the pair gives one peak in Y and one in Z. So the
+    participation of a group in direction d is Σ_group |φ_d|² — invariant under rotations
+    within the group's eigenspace — and each group is matched to at most one peak per
+    direction. Returns per group: ``members`` (indices), ``hz`` (the members' frequencies)
+    and ``participation`` (3,) = Σ |φ_d|²."""
+    from crosscheck.modal import DEGENERATE_GAP, degenerate_groups
+
+    return [{"members": g, "hz": reference_hz[g], "participation": (shapes[:, g] ** 2).sum(axis=1)}
+            for g in degenerate_groups(reference_hz, DEGENERATE_GAP)]
+
+
+def match_peaks(found: np.ndarray, groups: list[dict]) -> dict[int, int]:
+    """One-to-one pairing of peaks with mode groups (``linear_sum_assignment`` on the
+    relative distance |Δf| / f to the group's nearest member): peak index → group index.
+    With more peaks than groups the surplus peaks stay unpaired."""
+    if not len(found) or not groups:
+        return {}
+    cost = np.array([[np.min(np.abs(f - g["hz"]) / g["hz"]) for g in groups] for f in found])
+    rows, cols = linear_sum_assignment(cost)
+    return dict(zip(rows.tolist(), cols.tolist()))
+
+
 def peak_rows(case: str, result: GroupResult) -> None:
     """Peaks on the finest mesh of the modal cross-check, the one its exudyn values converge
     from (on the study's mesh the 95 and 109 Hz modes are still 1.3e-3 and 2.9e-3 high), at
-    the point of the study's mesh's second driving-shaft node, 0.2 m from the clamp."""
+    the point of the study's mesh's second driving-shaft node, 0.2 m from the clamp.
+
+    Per direction d the peaks below 200 Hz are paired one to one with the exudyn mode groups
+    below 200 Hz (``mode_groups``, ``match_peaks``): each paired peak is a row gated at 0.1 %
+    against its group's nearest exudyn frequency; a peak left unpaired (more peaks than
+    groups) is a failing row. The count row ``peak.d.count`` (absolute, tolerance 0) asks that
+    every group whose drive-point participation Σ|φ_d|² exceeds ``PARTICIPATION_FRACTION``
+    (1e-3) of the largest below 200 Hz — over every group and all three directions, so that a
+    direction no mode of the band moves (X here) expects no peak — has a peak paired with it
+    within 0.1 %. The fraction is a heuristic (what a quadrature peak needs is |φ|²/ω²
+    against its neighbours'); in case1 the group participations fall into ≥ 4.5e-3 of the
+    largest (the 4.14 Hz pair, in Y and in Z) and ≤ 1e-25 (X, every group), so any fraction
+    in between gives the same set. The exudyn modes are those of the modal cross-check,
+    tracked to the finest level's ujfe modes, whose shapes give φ."""
     from crosscheck.modal import LEVELS
 
     study_mesh = ujfe.load_case(case).mesh
     point = study_mesh.nodes[study_mesh.named["driving_shaft_node2"]]
     model = ujfe.load_case(case, refine=LEVELS[-1])
     node = node_at(model, point)
-    peaks = frf_peaks(model, node)
-    reference = exudyn_reference_hz(case, 20)
+    modes = model.modal()
+    peaks = frf_peaks(model, node, modes)
+    n_reference = 20
+    reference = exudyn_reference_hz(case, n_reference)
+    if reference.max() < BAND_HZ:
+        raise ValueError(f"the {n_reference} exudyn modes end at {reference.max():.4g} Hz, "
+                         f"below {BAND_HZ:g} Hz: not every mode of the band is tracked")
+    shapes = modes.shapes[node, :3][:, ~modes.is_zero][:, :n_reference]
+    groups = [g for g in mode_groups(reference, shapes) if g["hz"].min() < BAND_HZ]
+    detail = (f"H_dd at node 2 of the driving shaft, 1 % modal damping, {LEVELS[-1]}× mesh; "
+              "peaks paired one to one with the exudyn mode groups below 200 Hz")
+    largest = max((float(g["participation"].max()) for g in groups), default=0.0)
     rows = []
     for d, found in peaks.items():
-        for k, f in enumerate(found[found < reference.max() * (1 + PEAK_TOLERANCE)], start=1):
-            nearest = reference[np.argmin(np.abs(reference - f))]
-            check = gate(f"{GROUP}.{case}.peak.{d}.{k}", GROUP, "FRF peak frequency [Hz]",
+        i = DIRECTIONS[d]
+        found = found[found < BAND_HZ]
+        pairing = match_peaks(found, groups)
+        for k, f in enumerate(found, start=1):
+            row_id = f"{GROUP}.{case}.peak.{d}.{k}"
+            if k - 1 not in pairing:
+                result.checks.append(gate(
+                    row_id, GROUP, "FRF peak frequency [Hz]",
+                    "exudyn eigenfrequency (extrapolated)", f, np.nan, PEAK_TOLERANCE,
+                    detail=f"{detail}: a peak no exudyn mode group is left for", error=np.inf))
+                rows.append({"direction": d, "peak": k, "frf_peak_hz": f, "exudyn_hz": np.nan,
+                             "group_modes": "", "rel_diff": np.inf})
+                continue
+            group = groups[pairing[k - 1]]
+            nearest = group["hz"][np.argmin(np.abs(group["hz"] - f))]
+            modes_text = "+".join(str(m + 1) for m in group["members"])
+            check = gate(row_id, GROUP, "FRF peak frequency [Hz]",
                          "exudyn eigenfrequency (extrapolated)", f, nearest, PEAK_TOLERANCE,
-                         detail=f"|H_{d}{d}| at node 2 of the driving shaft, 1 % modal "
-                                f"damping, {LEVELS[-1]}× mesh")
+                         detail=f"{detail}: elastic mode(s) {modes_text}")
             result.checks.append(check)
             result.native[check.id] = float(f)
             rows.append({"direction": d, "peak": k, "frf_peak_hz": f, "exudyn_hz": nearest,
-                         "rel_diff": check.error})
+                         "group_modes": modes_text, "rel_diff": check.error})
+        share = np.array([g["participation"][i] for g in groups])
+        significant = np.flatnonzero(share > PARTICIPATION_FRACTION * largest) \
+            if largest > 0 else np.zeros(0, int)
+        # a group is shown by the peak paired with it, if that peak is within the tolerance
+        shown = {g for p, g in pairing.items()
+                 if np.min(np.abs(found[p] - groups[g]["hz"]) / groups[g]["hz"]) <= PEAK_TOLERANCE}
+        missing = [g for g in significant if g not in shown]
+        names = ", ".join(f"{groups[g]['hz'].mean():.5g}" for g in missing)
+        result.checks.append(gate(
+            f"{GROUP}.{case}.peak.{d}.count", GROUP,
+            "significant exudyn mode groups below 200 Hz shown as a peak",
+            "exudyn modes with drive-point participation", len(significant) - len(missing),
+            len(significant), 0.0, "abs",
+            f"Σ|φ_{d}|² of a group above {PARTICIPATION_FRACTION:g} of the largest (x, y, z); "
+            f"{len(found)} peaks, {len(groups)} mode groups below {BAND_HZ:g} Hz"
+            + (f"; missing: {names} Hz" if missing else "")))
     result.tables[f"frf_{case}_peaks"] = pd.DataFrame(rows)
-    result.figures[f"frf_{case}"] = frf_figure(model, node, reference)
+    result.figures[f"frf_{case}"] = frf_figure(model, node, reference, modes)
 
 
-def frf_figure(model: ujfe.Model, node: int, reference: np.ndarray) -> Figure:
-    """|H_xx|, |H_yy|, |H_zz| at ``node`` (the study's Figures 4.7–4.9)."""
-    modes = model.modal()
-    omega = np.sqrt(np.clip(modes.omega2, 0.0, None)) * ~modes.is_zero
+def frf_figure(model: ujfe.Model, node: int, reference: np.ndarray, modes=None) -> Figure:
+    """|H_xx|, |H_yy|, |H_zz| at ``node`` (the study's Figures 4.7–4.9); ``modes`` as
+    ``frf_peaks``."""
+    modes = model.modal() if modes is None else modes
+    omega = modes.omega
     freqs = np.linspace(0.5, BAND_HZ, 4000)
     figure = Figure(figsize=(9, 7))
     for k, d in enumerate("xyz"):

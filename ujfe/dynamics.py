@@ -29,6 +29,12 @@ DEFAULT_POINTS = 1000
 # damping that couples the mechanism modes to the elastic ones, relative to ‖C‖, above which
 # the mechanism modes cannot be split off the state-space problem exactly
 COUPLING_RTOL = 1e-8
+# iterative-refinement steps (each: one extended-precision residual, one LU solve) of
+# frf_coupled's solve and of dynamic_stiffness's interior solve; a second step of either
+# moved case1's coupling error at its first resonance by < 1e-10 (measured: the matrices,
+# not the solves, set the limit there)
+COUPLED_REFINEMENT_STEPS = 1
+SCHUR_REFINEMENT_STEPS = 1
 
 
 def frequency_grid(fmin_hz: float = 0.0, fmax_hz: float = DEFAULT_FMAX_HZ,
@@ -216,26 +222,40 @@ def _z_blocks(M, K, C):
 
 
 def _dynamic(Ms, Ks, Cs, w: float):
-    """Z(ω) = K + iωC − ω²M, complex CSC."""
-    return (Ks - w * w * Ms + 1j * w * Cs).tocsc()
+    """Z(ω) = K + iωC − ω²M, complex128 CSC (rounded, when M, K, C are extended precision)."""
+    return (Ks - w * w * Ms + 1j * w * Cs).astype(complex, copy=False).tocsc()
 
 
 def _extended(Ms, Ks, Cs, w: float):
-    """Z(ω) of the same double-precision M, K, C, formed in extended precision (CSR)."""
+    """Z(ω) of the same M, K, C (double or extended precision), formed in extended precision
+    (CSR)."""
     ld = np.clongdouble
     return (Ks.astype(ld) - ld(w * w) * Ms.astype(ld) + ld(1j * w) * Cs.astype(ld)).tocsr()
 
 
-def _solve(Ms, Ks, Cs, w: float, F: np.ndarray) -> np.ndarray:
-    """Z(ω)⁻¹ F by sparse LU plus one step of iterative refinement whose residual is formed in
-    extended precision. Why: near the first resonances of the compact joint Z is ill-conditioned
-    (the stiff 7 mm pin elements beside 1 m shafts); the plain LU solution of case1 differed
-    from the same system solved another way by 2.5e-8 relative at the peaks, the refined one
-    by 1.4e-9 (``crosscheck.frf``'s coupling gate, measured)."""
-    lu = spla.splu(_dynamic(Ms, Ks, Cs, w))
+def _refined_solve(Z, Z_ext, F: np.ndarray, steps: int = 1, extended: bool = False) -> np.ndarray:
+    """Z⁻¹ F by sparse LU of the double-precision Z plus ``steps`` steps of iterative
+    refinement whose residual F − Z_ext x is formed with ``Z_ext``, the same matrix in extended
+    precision (``np.clongdouble``; it may hold digits Z has lost to rounding). Why: near the
+    first resonances of the compact joint Z is ill-conditioned (the stiff 7 mm pin elements
+    beside 1 m shafts); the plain LU solution of case1 differed from the same system solved
+    another way by 2.5e-8 relative at the peaks, the refined one by 1.4e-9 (``crosscheck.frf``'s
+    coupling gate, measured). ``extended``: accumulate the corrections, and return x, in
+    extended precision (x then carries more digits than a double holds)."""
+    lu = spla.splu(Z)
     x = lu.solve(np.asarray(F, complex))
-    residual = F.astype(np.clongdouble) - _extended(Ms, Ks, Cs, w) @ x.astype(np.clongdouble)
-    return x + lu.solve(np.asarray(residual, complex))
+    if extended:
+        x = x.astype(np.clongdouble)
+    F_ext = np.asarray(F).astype(np.clongdouble)
+    for _ in range(steps):
+        residual = F_ext - Z_ext @ x.astype(np.clongdouble, copy=False)
+        x = x + lu.solve(np.asarray(residual, complex))
+    return x
+
+
+def _solve(Ms, Ks, Cs, w: float, F: np.ndarray) -> np.ndarray:
+    """Z(ω)⁻¹ F, Z = K + iωC − ω²M, by ``_refined_solve`` (one refinement step)."""
+    return _refined_solve(_dynamic(Ms, Ks, Cs, w), _extended(Ms, Ks, Cs, w), F)
 
 
 def _unit_loads(n: int, response, excitation, n_freqs: int):
@@ -254,12 +274,14 @@ def frf_direct(M, K, C, response, excitation, freqs_hz=None) -> np.ndarray:
     The reference for ``frf_modal``: one LU per frequency, one right-hand side per excitation
     DOF — sparse (SuperLU) when M, K and C are all sparse, dense (LAPACK) when one is a dense
     array, as a modal damping matrix is. ``C`` None means undamped. Z(Ω) must be regular: with
-    zero modes leave out f = 0, where Z = K is singular.
+    zero modes leave out f = 0, where Z = K is singular. Sparse M, K, C may be extended
+    precision (``np.longdouble``, e.g. parts summed without rounding): the LU then uses Z
+    rounded to double, the refinement residual Z unrounded; the dense path rounds them.
     """
     dense = any(X is not None and not sp.issparse(X) for X in (M, K, C))
     Ms, Ks, Cs = _z_blocks(M, K, C)
     if dense:
-        Ms, Ks, Cs = Ms.toarray(), Ks.toarray(), Cs.toarray()
+        Ms, Ks, Cs = (np.asarray(X.toarray(), float) for X in (Ms, Ks, Cs))
     n = Ms.shape[0]
     f = _frequencies(freqs_hz)
     r, F, H = _unit_loads(n, response, excitation, len(f))
@@ -281,13 +303,22 @@ def _split(n: int, boundary) -> tuple[np.ndarray, np.ndarray]:
     return b, np.setdiff1d(np.arange(n), b)
 
 
-def dynamic_stiffness(M, K, C, boundary, freqs_hz=None) -> np.ndarray:
+def dynamic_stiffness(M, K, C, boundary, freqs_hz=None, extended: bool = False) -> np.ndarray:
     """Exact dynamic condensation onto ``boundary``: D (n_f, n_b, n_b) complex [N/m, N m/rad…].
 
     D(Ω) = Z_bb − Z_bi Z_ii⁻¹ Z_ib with Z = K + iΩC − Ω²M, rows and columns in the order of
     ``boundary`` (indices into M, K, C), at ``freqs_hz`` [Hz]. Interface forces = D · interface
     displacements when the interior carries no load. D is complex symmetric; it is unbounded at
     the fixed-interface natural frequencies of an undamped substructure.
+
+    The Schur complement cancels terms far larger than D, so it is formed in extended
+    precision from X = Z_ii⁻¹ Z_ib kept in extended precision too (the refinement corrections
+    accumulated in long double): with X rounded to double, case1's D was 8e-14 relative off
+    (≈ 350 ε) and its coupled FRF 6.5e-8 at the first resonance; now D is ≈ 4e-16 off.
+    ``extended=False`` (the default, and what the exporters write) rounds D to complex128;
+    ``extended=True`` returns it unrounded, ``np.clongdouble``, for ``frf_coupled``. At
+    case1's 1 %-damped first resonance the rounding costs the coupled FRF ~1e-10 relative
+    (docs/dynamics.md, "Accuracy").
     """
     Ms, Ks, Cs = _z_blocks(M, K, C)
     b, i = _split(Ms.shape[0], boundary)
@@ -295,14 +326,16 @@ def dynamic_stiffness(M, K, C, boundary, freqs_hz=None) -> np.ndarray:
     blocks = [(X[b][:, b], X[b][:, i], X[i][:, i].tocsc())
               for X in (Ms.tocsr(), Ks.tocsr(), Cs.tocsr())]
     (Mbb, Mbi, Mii), (Kbb, Kbi, Kii), (Cbb, Cbi, Cii) = blocks
-    D = np.empty((len(f), len(b), len(b)), complex)
+    D = np.empty((len(f), len(b), len(b)), np.clongdouble if extended else complex)
     for k, fk in enumerate(f):
         w = 2 * np.pi * fk
         Zbi = _extended(Mbi, Kbi, Cbi, w).toarray()
         Zbb = _extended(Mbb, Kbb, Cbb, w).toarray()
-        X = _solve(Mii, Kii, Cii, w, np.asarray(Zbi.T, complex))   # Z_ib = Z_biᵀ (symmetric Z)
-        # the Schur complement cancels large terms: formed in extended precision, then rounded
-        D[k] = Zbb - Zbi @ X.astype(np.clongdouble)
+        # Z_ib = Z_biᵀ (symmetric Z); X kept in extended precision
+        X = _refined_solve(_dynamic(Mii, Kii, Cii, w), _extended(Mii, Kii, Cii, w), Zbi.T,
+                           SCHUR_REFINEMENT_STEPS, extended=True)
+        # the Schur complement cancels large terms: formed in extended precision
+        D[k] = Zbb - Zbi @ X
     return D
 
 
@@ -374,19 +407,27 @@ def frf_coupled(M_s, K_s, C_s, boundary, D: np.ndarray, response, excitation,
     Solves (Z_s(Ω) + Pᵀ D(Ω) P) x = F with Z_s = K_s + iΩC_s − Ω²M_s the shafts alone (every
     coordinate but the joint's interior, own order) and D (n_f, n_b, n_b) from
     ``dynamic_stiffness`` at the same ``freqs_hz`` [Hz], its rows the coordinates ``boundary``.
-    Exact: it equals the full model's receptance at any shaft coordinate.
+    Exact: it equals the full model's receptance at any shaft coordinate. D may be complex128
+    or extended precision (``dynamic_stiffness(..., extended=True)``, ``np.clongdouble``): the
+    LU uses Z rounded to double, the refinement residual Z_s + Pᵀ D P as given, unrounded.
     """
     Ms, Ks, Cs = _z_blocks(M_s, K_s, C_s)
     n = Ms.shape[0]
     b = _split(n, boundary)[0]
     f = _frequencies(freqs_hz)
+    D = np.asarray(D)
     if D.shape != (len(f), len(b), len(b)):
         raise InputError("D: shape (n_freqs, n_boundary, n_boundary) = "
                          f"{(len(f), len(b), len(b))}, got {D.shape}")
+    if not np.issubdtype(D.dtype, np.complexfloating) and not np.issubdtype(D.dtype, np.floating):
+        raise InputError(f"D: a complex128 or clongdouble (or real) array, got dtype {D.dtype}")
     r, F, H = _unit_loads(n, response, excitation, len(f))
     for k, fk in enumerate(f):
-        # D(Ω) enters as a stiffness: K_s + Pᵀ D P with no mass or damping of its own
-        H[k] = _solve(Ms, Ks + _scatter(n, b, D[k]), Cs, 2 * np.pi * fk, F)[r]
+        w = 2 * np.pi * fk
+        # D(Ω) enters as a stiffness: Z_s + Pᵀ D P, no mass or damping of its own
+        Z = (_dynamic(Ms, Ks, Cs, w) + _scatter(n, b, D[k].astype(complex))).tocsc()
+        Z_ext = (_extended(Ms, Ks, Cs, w) + _scatter(n, b, D[k].astype(np.clongdouble))).tocsr()
+        H[k] = _refined_solve(Z, Z_ext, F, COUPLED_REFINEMENT_STEPS)[r]
     return H
 
 
@@ -431,9 +472,11 @@ def _write(target: Path, write) -> Path:
 def export_dynamic_stiffness(out_dir, freqs_hz, D: np.ndarray, labels) -> list[Path]:
     """Write D(Ω) as ``dynstiff.npz`` and ``dynstiff_KKKK.mtx`` (one per frequency), plus
     ``dynstiff_dofs.txt``; returns the paths. ``labels``: one per boundary DOF, in D's order
-    (e.g. ``input_shaft_end.ux``). Format: docs/dynamics.md."""
+    (e.g. ``input_shaft_end.ux``). Format: docs/dynamics.md. D is written as complex128 (an
+    extended-precision D from ``dynamic_stiffness(..., extended=True)`` is rounded)."""
     out = Path(out_dir)
     f = _frequencies(freqs_hz)
+    D = np.asarray(D).astype(complex, copy=False)
     if D.ndim != 3 or D.shape[0] != len(f) or D.shape[1] != D.shape[2]:
         raise InputError(f"D: shape (n_freqs={len(f)}, n_boundary, n_boundary), got {D.shape}")
     names = _labels(labels, D.shape[1])
