@@ -125,10 +125,16 @@ def claims(geometry: str) -> list[dict]:
           bool(np.median(level) < 1.0),
           f"|20 log10(|H_yy| / |H_zz|)| over 0.5–200 Hz, 1 % damping: median {np.median(level):.3f} dB, "
           f"max {level.max():.2f} dB")
-    psi = np.linspace(0.0, 4 * np.pi, 2001)
-    turn = np.max(np.abs(kinematics.output_angle(psi, 0.0) - psi))
-    claim("C5", "at α = 0 the output turns exactly with the input", bool(turn < 1e-12),
-          f"max |θ − ψ| over two turns at α = 0: {turn:.1e} rad")
+    # C5 on the rigid Pinocchio rebuild, not on the closed form (which is θ = ψ by design)
+    from crosscheck.kinematics_pinocchio import sweep
+    psi = np.linspace(0.0, 4 * np.pi, 1441)
+    engine = sweep(0.0, psi)
+    turn = float(np.max(np.abs(engine.theta - psi)))
+    speed = float(np.max(np.abs(engine.speed_ratio - 1.0)))
+    claim("C5", "at α = 0 the output turns exactly with the input",
+          bool(turn < 1e-12 and speed < 1e-12),
+          f"Pinocchio loop closure over two turns at α = 0: max |θ − ψ| = {turn:.1e} rad, "
+          f"max |θ'/ψ' − 1| = {speed:.1e}")
     alphas = np.radians([10.0, 20.0, 30.0, 40.0])
     psi = np.linspace(0.0, 2 * np.pi, 4096, endpoint=False)
     ratios = kinematics.speed_ratio(psi[:, None], alphas[None, :])
