@@ -26,14 +26,8 @@ def write_case(tmp_path, text=None, **values):
     return str(path)
 
 
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def test_modal_json_has_the_contract_fields(capsys):
-    code, out, _ = run(capsys, "modal", "case1", "--modes", "8", "--format", "json")
+def test_modal_json_has_the_contract_fields(cli):
+    code, out, _ = cli("modal", "case1", "--modes", "8", "--format", "json")
     data = json.loads(out)
     assert code == 0 and data["free_dofs"] == 220 and data["zero_modes"] == 2
     f = data["frequencies_hz"]
@@ -42,9 +36,9 @@ def test_modal_json_has_the_contract_fields(capsys):
     assert sum(data["modes"][3]["participation"].values()) == pytest.approx(1.0, rel=1e-9)
 
 
-def test_cases_table_and_csv(capsys, tmp_path):
+def test_cases_table_and_csv(cli, tmp_path):
     out_file = tmp_path / "table43.csv"
-    code, out, _ = run(capsys, "cases", "--out", str(out_file))
+    code, out, _ = cli("cases", "--out", str(out_file))
     assert code == 0 and "case4" in out.splitlines()[0]
     lines = out_file.read_text().splitlines()
     assert lines[0] == "mode,case1,case2,case3,case4"
@@ -52,12 +46,12 @@ def test_cases_table_and_csv(capsys, tmp_path):
     assert np.nanmax(values) <= 100.0 and np.all(values[:2] == 0.0)
 
 
-def test_export_json_and_matrix_market(capsys, tmp_path):
-    assert run(capsys, "export", "case2", "--format", "mtx", "--out", str(tmp_path))[0] == 0
+def test_export_json_and_matrix_market(cli, tmp_path):
+    assert cli("export", "case2", "--format", "mtx", "--out", str(tmp_path))[0] == 0
     K = scipy.io.mmread(tmp_path / "case2_K.mtx")
     M = scipy.io.mmread(tmp_path / "case2_M.mtx")
     assert K.shape == M.shape == (220, 220)
-    assert run(capsys, "export", "case2", "--format", "json", "--out", str(tmp_path))[0] == 0
+    assert cli("export", "case2", "--format", "json", "--out", str(tmp_path))[0] == 0
     model = json.loads((tmp_path / "case2.json").read_text())
     assert len(model["nodes"]) == 41 and len(model["pin_joints"]) == 4
     assert model["pin_joints"][0]["axis"] == pytest.approx([0.0, 0.0, 1.0])
@@ -74,9 +68,9 @@ def test_export_json_and_matrix_market(capsys, tmp_path):
     ({"cross_pin": 3}, "mesh.cross_pin: an even integer >= 2, got 3"),
     ({"cross_pin": 2.5}, "mesh.cross_pin: an even integer >= 2, got 2.5"),
 ])
-def test_bad_case_values_give_one_line_and_exit_2(capsys, tmp_path, values, message):
+def test_bad_case_values_give_one_line_and_exit_2(cli, tmp_path, values, message):
     out_file = tmp_path / "out.json"
-    code, out, err = run(capsys, "modal", write_case(tmp_path, **values), "--out", str(out_file))
+    code, out, err = cli("modal", write_case(tmp_path, **values), "--out", str(out_file))
     assert (code, err, out) == (2, message + "\n", "")
     assert not out_file.exists()
 
@@ -103,20 +97,20 @@ def test_bad_case_values_give_one_line_and_exit_2(capsys, tmp_path, values, mess
     ("colour = \"red\"\n",
      "colour: unknown key; allowed: name, description, material, geometry, mesh, supports, joint"),
 ])
-def test_bad_case_files_give_one_line_and_exit_2(capsys, tmp_path, text, message):
-    code, out, err = run(capsys, "modal", write_case(tmp_path, text=text))
+def test_bad_case_files_give_one_line_and_exit_2(cli, tmp_path, text, message):
+    code, out, err = cli("modal", write_case(tmp_path, text=text))
     assert (code, err, out) == (2, message + "\n", "")
 
 
-def test_malformed_toml_and_missing_files(capsys, tmp_path):
+def test_malformed_toml_and_missing_files(cli, tmp_path):
     path = write_case(tmp_path, text="[geometry\nyoke_width = 1\n")
-    code, _, err = run(capsys, "modal", path)
+    code, _, err = cli("modal", path)
     assert code == 2 and err.startswith(f"case: a valid TOML file, {path} is malformed (")
     assert err.count("\n") == 1
-    code, _, err = run(capsys, "modal", str(tmp_path / "absent.toml"))
+    code, _, err = cli("modal", str(tmp_path / "absent.toml"))
     assert (code, err) == (2, f"case: an existing TOML file or a built-in case name, got "
                               f"'{tmp_path / 'absent.toml'}'\n")
-    code, _, err = run(capsys, "modal", "case9")
+    code, _, err = cli("modal", "case9")
     assert (code, err) == (2, "case: a TOML file or one of case1, case2, case3, case4, seed1, "
                               "seed2, seed3, seed4, got 'case9'\n")
 
@@ -125,8 +119,8 @@ def test_malformed_toml_and_missing_files(capsys, tmp_path):
     (["modal", "case1", "--modes", "0"], "modes: an integer >= 1, got 0"),
     (["modal", "case1", "--alpha", "-5"], "joint.alpha_deg: a finite number in [0, 90) [deg], got -5.0"),
 ])
-def test_bad_values_give_one_line_and_exit_2(capsys, argv, message):
-    assert run(capsys, *argv) == (2, "", message + "\n")
+def test_bad_values_give_one_line_and_exit_2(cli, argv, message):
+    assert cli(*argv) == (2, "", message + "\n")
 
 
 @pytest.mark.parametrize("argv, message", [

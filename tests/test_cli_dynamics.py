@@ -29,12 +29,6 @@ def case1():
     return ujfe.load_case("case1")
 
 
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
 # --- ujfe.substructure ------------------------------------------------------------------------
 
 @pytest.mark.parametrize("case, changes", [("case1", {}), ("seed2", {"alpha_deg": 20.0,
@@ -87,8 +81,8 @@ def test_node_coordinates_rejects_nodes_without_own_coordinates(case1, which, me
 
 # --- frf ----------------------------------------------------------------------------------------
 
-def test_frf_csv_on_stdout_has_the_columns_and_the_default_band(capsys):
-    code, out, err = run(capsys, *FRF)
+def test_frf_csv_on_stdout_has_the_columns_and_the_default_band(cli):
+    code, out, err = cli(*FRF)
     assert (code, err) == (0, "")
     table = pd.read_csv(io.StringIO(out))
     assert list(table.columns) == FRF_COLUMNS and len(table) == 1000
@@ -97,8 +91,8 @@ def test_frf_csv_on_stdout_has_the_columns_and_the_default_band(capsys):
     assert np.all(np.isfinite(table.iloc[0])) and table.iloc[0]["abs_H_yy_m_per_N"] > 0.0
 
 
-def test_frf_peak_is_at_the_first_elastic_frequency(capsys, case1):
-    code, out, _ = run(capsys, *FRF, "--fmin", "0.5", "--fmax", "10", "--points", "951")
+def test_frf_peak_is_at_the_first_elastic_frequency(cli, case1):
+    code, out, _ = cli(*FRF, "--fmin", "0.5", "--fmax", "10", "--points", "951")
     table = pd.read_csv(io.StringIO(out))
     first = case1.modal(case1.zero_mode_count + 1).elastic_frequencies_hz[0]
     for d in "yz":
@@ -108,21 +102,21 @@ def test_frf_peak_is_at_the_first_elastic_frequency(capsys, case1):
     assert table["phase_H_yy_deg"].between(-180.0, 1e-9).all()
 
 
-def test_frf_damping_changes_the_peak_height(capsys):
+def test_frf_damping_changes_the_peak_height(cli):
     heights = []
     for zeta in ("0.01", "0.02"):
-        out = run(capsys, *FRF, "--fmin", "4", "--fmax", "4.3", "--points", "301",
+        out = cli(*FRF, "--fmin", "4", "--fmax", "4.3", "--points", "301",
                   "--damping", zeta)[1]
         heights.append(pd.read_csv(io.StringIO(out))["abs_H_yy_m_per_N"].max())
     assert heights[0] / heights[1] == pytest.approx(2.0, rel=0.05)
 
 
-def test_frf_writes_csv_and_png_files(capsys, tmp_path):
+def test_frf_writes_csv_and_png_files(cli, tmp_path):
     csv = tmp_path / "frf.csv"
-    assert run(capsys, *FRF, "--points", "50", "--out", str(csv)) == (0, "", "")
+    assert cli(*FRF, "--points", "50", "--out", str(csv)) == (0, "", "")
     assert list(pd.read_csv(csv).columns) == FRF_COLUMNS
     png = tmp_path / "plots" / "frf.png"
-    assert run(capsys, *FRF, "--format", "png", "--out", str(png)) == (0, "", "")
+    assert cli(*FRF, "--format", "png", "--out", str(png)) == (0, "", "")
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     figure = frf_figure(pd.read_csv(csv), "case1")
     assert [ax.get_ylabel() for ax in figure.axes] == [f"|H_{d}{d}| [m/N]" for d in "xyz"]
@@ -131,9 +125,9 @@ def test_frf_writes_csv_and_png_files(capsys, tmp_path):
 
 # --- superelement ---------------------------------------------------------------------------------
 
-def test_superelement_files_reproduce_the_full_models_frequencies(capsys, tmp_path, case1):
+def test_superelement_files_reproduce_the_full_models_frequencies(cli, tmp_path, case1):
     out = tmp_path / "se"
-    code, stdout, err = run(capsys, "superelement", "case1", "--modes", "5", "--out", str(out))
+    code, stdout, err = cli("superelement", "case1", "--modes", "5", "--out", str(out))
     assert (code, err) == (0, "")
     data = np.load(out / "superelement.npz")
     lines = stdout.splitlines()
@@ -165,8 +159,8 @@ def test_superelement_files_reproduce_the_full_models_frequencies(capsys, tmp_pa
     assert np.max(np.abs(f - target) / target) < 1e-5      # measured 1e-6; the gate is 1e-3
 
 
-def test_superelement_with_no_modes_is_the_guyan_reduction(capsys, tmp_path):
-    code, stdout, _ = run(capsys, "superelement", "case1", "--modes", "0", "--out", str(tmp_path))
+def test_superelement_with_no_modes_is_the_guyan_reduction(cli, tmp_path):
+    code, stdout, _ = cli("superelement", "case1", "--modes", "0", "--out", str(tmp_path))
     assert code == 0 and stdout.splitlines()[0].endswith(
         "12 interface + 0 modal = 12 coordinates (joint 166, 154 interior), "
         "no fixed-interface modes (Guyan reduction)")
@@ -176,10 +170,10 @@ def test_superelement_with_no_modes_is_the_guyan_reduction(capsys, tmp_path):
 # --- dynstiff -------------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("rayleigh", [None, (0.5, 1e-5)])
-def test_dynstiff_is_the_joints_dynamic_stiffness(capsys, tmp_path, case1, rayleigh):
+def test_dynstiff_is_the_joints_dynamic_stiffness(cli, tmp_path, case1, rayleigh):
     freqs = [0.0, 10.0, 55.5]
     extra = [] if rayleigh is None else ["--rayleigh", *map(str, rayleigh)]
-    code, stdout, err = run(capsys, "dynstiff", "case1", "--freq", *map(str, freqs),
+    code, stdout, err = cli("dynstiff", "case1", "--freq", *map(str, freqs),
                             "--out", str(tmp_path), *extra)
     assert (code, err) == (0, "")
     names = ["dynstiff.npz", "dynstiff_0000.mtx", "dynstiff_0001.mtx", "dynstiff_0002.mtx",
@@ -235,23 +229,23 @@ def test_dynstiff_is_the_joints_dynamic_stiffness(capsys, tmp_path, case1, rayle
     (["dynstiff", "case1", "--freq", "10", "--rayleigh", "0.5", "nan"],
      "rayleigh: two finite numbers >= 0, a [1/s] and b [s], got 0.5 nan"),
 ])
-def test_bad_values_give_one_line_exit_2_and_write_nothing(capsys, tmp_path, argv, message):
+def test_bad_values_give_one_line_exit_2_and_write_nothing(cli, tmp_path, argv, message):
     out = tmp_path / ("frf.csv" if argv[0] == "frf" else "dir")
-    assert run(capsys, *argv, "--out", str(out)) == (2, "", message + "\n")
+    assert cli(*argv, "--out", str(out)) == (2, "", message + "\n")
     assert list(tmp_path.iterdir()) == []
 
 
-def test_png_needs_out_and_out_must_fit(capsys, tmp_path):
-    assert run(capsys, *FRF, "--format", "png") == (
+def test_png_needs_out_and_out_must_fit(cli, tmp_path):
+    assert cli(*FRF, "--format", "png") == (
         2, "", "out: a file path for the plot, required with --format png, got none\n")
-    assert run(capsys, *FRF, "--out", str(tmp_path)) == (
+    assert cli(*FRF, "--out", str(tmp_path)) == (
         2, "", f"out: a file path, not a directory, got {str(tmp_path)!r}\n")
     taken = tmp_path / "taken"
     taken.write_text("a file")
     for command, files in (("superelement", "superelement.npz and superelement_*.mtx"),
                            ("dynstiff", "dynstiff.npz and dynstiff_*.mtx")):
         extra = ["--modes", "2"] if command == "superelement" else ["--freq", "10"]
-        assert run(capsys, command, "case1", *extra, "--out", str(taken)) == (
+        assert cli(command, "case1", *extra, "--out", str(taken)) == (
             2, "", f"out: a directory for {files}, got {str(taken)!r}\n")
     assert taken.read_text() == "a file" and list(tmp_path.iterdir()) == [taken]
 

@@ -22,11 +22,12 @@ from ujfe.errors import InputError
 from ujfe.modal import eigen_solve
 from ujfe.references import CLAMPED_END, straight_beam_matrices
 from ujfe.sections import Material, solid_circle
-from ujfe.substructure import node_coordinates, split_joint
+from ujfe.substructure import JointSplit, node_coordinates, split_joint
 
 STEEL = Material(2.0e11, 7850.0, 0.3)
 SMALL = {"input_shaft_elements": 2, "output_shaft_elements": 2, "yoke_branch_elements": 1,
          "cross_pin_elements": 2}                 # a coarse mesh for the dense tests
+IFACE = np.arange(12)    # the interface: the first 12 of either part's coordinates (JointSplit)
 
 
 # ------------------------------------------------------------------------------- systems
@@ -45,14 +46,14 @@ def chain(masses, springs, grounded: bool = True):
 class Frame:
     """A clamped shaft–U-joint model in reduced coordinates (ujfe.Model + split_joint).
 
-    ``parts``: "shaft" and "joint" → (M, K), summing to (M, K); ``boundary``: the 12
-    coordinates of the input shaft's end then the output shaft's start (ux … rz each);
+    ``cut``: the split at the joint — the joint's and the shafts' (M, K), summing to (M, K),
+    each part's coordinates (``cut.joint``, ``cut.shafts``) starting with the 12 of the
+    ``cut.interface``: the input shaft's end then the output shaft's start (ux … rz each);
     ``drive``: ux, uy, uz of the driving shaft's second node.
     """
     M: sp.csr_matrix
     K: sp.csr_matrix
-    parts: dict
-    boundary: np.ndarray
+    cut: JointSplit
     drive: np.ndarray
     n_zero: int = 2          # cross about pin 1, output side about pin 2
 
@@ -61,10 +62,17 @@ def ujoint_frame(case: str, **changes) -> Frame:
     """The model of ``case`` (ujfe.load_case changes allowed), split at the joint."""
     model = ujfe.load_case(case, **changes)
     cut = split_joint(model)
+    # each part's matrices live on its own coordinates, and the two parts share exactly the
+    # interface, which both list first
+    for index, (M, K) in ((cut.shafts, (cut.M_shafts, cut.K_shafts)),
+                          (cut.joint, (cut.M_joint, cut.K_joint))):
+        support = np.unique(np.concatenate([M.nonzero()[0], K.nonzero()[0]]))
+        assert np.array_equal(np.sort(index), support)
+        assert np.array_equal(index[:12], cut.interface)
+    assert np.array_equal(np.intersect1d(cut.shafts, cut.joint), np.sort(cut.interface))
+    assert len(cut.shafts) + len(cut.joint) - len(cut.interface) == model.free_dofs
     drive = node_coordinates(model, model.mesh.named["driving_shaft_node2"])[:3]
-    return Frame(model.M_reduced, model.K_reduced,
-                 {"shaft": (cut.M_shafts, cut.K_shafts), "joint": (cut.M_joint, cut.K_joint)},
-                 cut.interface, drive, model.zero_mode_count)
+    return Frame(model.M_reduced, model.K_reduced, cut, drive, model.zero_mode_count)
 
 
 def cantilever(n_elements: int, direction=(1.0, 2.0, 2.0), length: float = 1.0):
@@ -76,29 +84,10 @@ def cantilever(n_elements: int, direction=(1.0, 2.0, 2.0), length: float = 1.0):
     return M, K
 
 
-@dataclass
-class Split:
-    """A frame cut at the joint's interface: each part on its own coordinates."""
-    shaft_dofs: np.ndarray      # frame coordinates of the shafts (interface included)
-    joint_dofs: np.ndarray      # frame coordinates of the joint (interface included)
-    b_shaft: np.ndarray         # the interface, as indices into shaft_dofs
-    b_joint: np.ndarray         # the interface, as indices into joint_dofs
-
-    def shaft(self, A):
-        return A[self.shaft_dofs][:, self.shaft_dofs]
-
-    def joint(self, A):
-        return A[self.joint_dofs][:, self.joint_dofs]
-
-
-def split(frame: Frame) -> Split:
-    def support(part):
-        M, K = frame.parts[part]
-        return np.unique(np.concatenate([M.nonzero()[0], K.nonzero()[0]]))
-    s, j = support("shaft"), support("joint")
-    assert np.array_equal(np.intersect1d(s, j), np.sort(frame.boundary))
-    assert len(s) + len(j) - len(frame.boundary) == frame.M.shape[0]
-    return Split(s, j, np.searchsorted(s, frame.boundary), np.searchsorted(j, frame.boundary))
+def positions(index, coordinates) -> np.ndarray:
+    """Where the frame ``coordinates`` sit in a part's coordinate list ``index``."""
+    where = {q: k for k, q in enumerate(index)}
+    return np.array([where[q] for q in coordinates])
 
 
 def eigh_modes(M, K, n_zero: int = 0):
@@ -282,7 +271,7 @@ def test_frf_modal_equals_direct_with_rayleigh_damping():
     dofs = [0, 11, 29]
     Hm = dy.frf_modal(omega, Phi, dofs, dofs, f, a / (2 * omega) + b * omega / 2)
     Hd = dy.frf_direct(M, K, dy.rayleigh_damping(M, K, a, b), dofs, dofs, f)
-    assert frf_error(Hm, Hd) < 1e-6
+    assert frf_error(Hm, Hd) < 1e-10      # measured 1.7e-13
     np.testing.assert_allclose(Hm, np.swapaxes(Hm, 1, 2), rtol=1e-12)   # reciprocity
 
 
@@ -322,20 +311,19 @@ def test_frf_modal_at_zero_frequency_is_the_elastic_compliance():
 def test_dynamic_stiffness_condenses_exactly(seed):
     """D is complex symmetric; the joint loaded on its interface alone moves there as D⁻¹;
     D(0) is the Guyan stiffness, the boundary block of the Craig–Bampton K."""
-    cut = split(seed)
-    M, K = cut.joint(seed.parts["joint"][0]), cut.joint(seed.parts["joint"][1])
+    M, K, _ = seed.cut.joint_matrices()
     a, b = dy.rayleigh_coefficients(5.0, 150.0)
     C = dy.rayleigh_damping(M, K, a, b)
     f = [0.0, 37.0, 180.0]
-    D = dy.dynamic_stiffness(M, K, C, cut.b_joint, f)
+    D = dy.dynamic_stiffness(M, K, C, IFACE, f)
     assert D.shape == (3, 12, 12)
     np.testing.assert_allclose(D, np.swapaxes(D, 1, 2), rtol=0, atol=1e-9 * np.abs(D).max())
-    H = dy.frf_direct(M, K, C, cut.b_joint, cut.b_joint, f[1:])
+    H = dy.frf_direct(M, K, C, IFACE, IFACE, f[1:])
     for k in (1, 2):
         np.testing.assert_allclose(H[k - 1] @ D[k], np.eye(12), atol=1e-9)
-    cb = dy.craig_bampton(M, K, cut.b_joint, 0)
+    cb = dy.craig_bampton(M, K, IFACE, 0)
     # Guyan = K_bb − K_bi K_ii⁻¹ K_ib cancels the large K_bb: compare on K_bb's scale
-    scale = np.abs(K[cut.b_joint][:, cut.b_joint]).max()
+    scale = np.abs(K[IFACE][:, IFACE]).max()
     np.testing.assert_allclose(D[0].real, cb.K, rtol=0, atol=1e-14 * scale)
     assert np.abs(D[0].imag).max() == 0.0
 
@@ -343,10 +331,9 @@ def test_dynamic_stiffness_condenses_exactly(seed):
 def test_craig_bampton_with_every_mode_is_exact(small_seed):
     """A similarity transformation: the same eigenvalues (to the 1e-8 floor of this frame,
     see the state-space test) and the same dynamic stiffness."""
-    cut = split(small_seed)
-    M, K = (cut.joint(x) for x in small_seed.parts["joint"])
+    M, K, _ = small_seed.cut.joint_matrices()
     n_i = M.shape[0] - 12
-    cb = dy.craig_bampton(M, K, cut.b_joint, n_i)
+    cb = dy.craig_bampton(M, K, IFACE, n_i)
     full = sla.eigh(K.toarray(), M.toarray(), eigvals_only=True)
     red = sla.eigh(cb.K, cb.M, eigvals_only=True)
     # the free joint's 3 bodies × 6 − 2 pins × 5 = 8 rigid motions: ω² of order eps · ω²_max
@@ -357,7 +344,7 @@ def test_craig_bampton_with_every_mode_is_exact(small_seed):
     # its dynamic stiffness, η condensed out, is the substructure's
     f = [11.0, 140.0]
     D_cb = dy.dynamic_stiffness(cb.M, cb.K, None, np.arange(12), f)
-    D = dy.dynamic_stiffness(M, K, None, cut.b_joint, f)
+    D = dy.dynamic_stiffness(M, K, None, IFACE, f)
     np.testing.assert_allclose(D_cb, D, rtol=0, atol=1e-9 * np.abs(D).max())
     # T maps the generalised coordinates back: K_cb = Tᵀ K T, the modal block diag(ω²)
     np.testing.assert_allclose(cb.T.T @ (K @ cb.T), cb.K, rtol=0, atol=1e-9 * np.abs(cb.K).max())
@@ -369,25 +356,79 @@ def test_craig_bampton_with_every_mode_is_exact(small_seed):
 # -------------------------------------------------------------------------------- coupling
 
 def test_shafts_through_the_dynamic_stiffness_reproduce_the_full_frf(seed):
-    cut = split(seed)
     a, b = dy.rayleigh_coefficients(5.0, 150.0)
     f = dy.frequency_grid(0.0, 200.0, 401)[1:]
-    (Ms, Ks), (Mj, Kj) = seed.parts["shaft"], seed.parts["joint"]
-    Mj, Kj = cut.joint(Mj), cut.joint(Kj)
-    D = dy.dynamic_stiffness(Mj, Kj, dy.rayleigh_damping(Mj, Kj, a, b), cut.b_joint, f)
-    Ms, Ks = cut.shaft(Ms), cut.shaft(Ks)
-    drive = np.searchsorted(cut.shaft_dofs, seed.drive)
-    H = dy.frf_coupled(Ms, Ks, dy.rayleigh_damping(Ms, Ks, a, b), cut.b_shaft, D, drive, drive, f)
+    Mj, Kj, _ = seed.cut.joint_matrices()
+    D = dy.dynamic_stiffness(Mj, Kj, dy.rayleigh_damping(Mj, Kj, a, b), IFACE, f)
+    Ms, Ks, _ = seed.cut.shaft_matrices()
+    drive = positions(seed.cut.shafts, seed.drive)
+    H = dy.frf_coupled(Ms, Ks, dy.rayleigh_damping(Ms, Ks, a, b), IFACE, D, drive, drive, f)
     H_full = dy.frf_direct(seed.M, seed.K, dy.rayleigh_damping(seed.M, seed.K, a, b),
                            seed.drive, seed.drive, f)
     assert frf_error(H, H_full) < 1e-8
 
 
+def _coupling(frame, f, a, b):
+    """The shafts' (M, K, C) and the joint's (M, K, C) on their own coordinates (Rayleigh
+    C = aM + bK part by part), the joint's D at f in extended precision, and the drive
+    point's coordinates among the shafts'."""
+    shafts, joint = frame.cut.shaft_matrices((a, b)), frame.cut.joint_matrices((a, b))
+    D = dy.dynamic_stiffness(*joint, IFACE, f, extended=True)
+    return shafts, joint, D, positions(frame.cut.shafts, frame.drive)
+
+
+def test_extended_dynamic_stiffness_is_the_double_one_unrounded(seed):
+    a, b = dy.rayleigh_coefficients(5.0, 150.0)
+    f = [0.0, 5.73, 37.0, 180.0]               # 5.73 Hz: near the first fixed-interface mode
+    _, joint, D_ext, _ = _coupling(seed, f, a, b)
+    D = dy.dynamic_stiffness(*joint, IFACE, f)
+    assert D.dtype == np.complex128 and D_ext.dtype == np.clongdouble
+    # complex128 is D_ext rounded: each part within half an ulp
+    half_ulp = np.finfo(float).eps / 2
+    for part in (np.real, np.imag):
+        assert np.all(np.abs(part(D).astype(np.longdouble) - part(D_ext))
+                      <= half_ulp * np.abs(part(D_ext)))
+
+
+def test_extended_dynamic_stiffness_couples_exactly_at_the_seed_resonances(seed):
+    """Every natural frequency of seed1 below 200 Hz, where the FRF is most sensitive."""
+    a, b = dy.rayleigh_coefficients(5.0, 150.0)
+    f_n = _full_frequencies(seed)
+    f = f_n[(f_n > 0) & (f_n < 200.0)]
+    shafts, _, D, drive = _coupling(seed, f, a, b)
+    H = dy.frf_coupled(*shafts, IFACE, D, drive, drive, f)
+    H_full = dy.frf_direct(seed.M, seed.K, dy.rayleigh_damping(seed.M, seed.K, a, b),
+                           seed.drive, seed.drive, f)
+    assert frf_error(H, H_full) < 1e-8
+    # the rounded D gives the same to a small fraction of that
+    H_double = dy.frf_coupled(*shafts, IFACE, D.astype(complex), drive, drive, f)
+    assert frf_error(H_double, H) < 1e-9
+
+
+def test_extended_dynamic_stiffness_couples_exactly_at_the_compact_joints_first_resonance():
+    """case1 at its 4.14 Hz pair and at the |H| peak just below it, against the full model
+    with its parts summed in extended precision (frf_direct takes long-double matrices): the
+    double-precision full model itself is ~1.2e-8 off that there, the rounding of its
+    assembled interface entries (docs/dynamics.md, "Accuracy")."""
+    frame = ujoint_frame("case1")
+    a, b = dy.rayleigh_coefficients(4.14495, 200.0)
+    f_n = _full_frequencies(frame)[frame.n_zero:frame.n_zero + 2]
+    f = np.concatenate([f_n, [4.14296]])
+    shafts, _, D, drive = _coupling(frame, f, a, b)
+    H = dy.frf_coupled(*shafts, IFACE, D, drive, drive, f)
+    ld, cut = np.longdouble, frame.cut
+    M_x = cut.M_shafts.astype(ld) + cut.M_joint.astype(ld)
+    K_x = cut.K_shafts.astype(ld) + cut.K_joint.astype(ld)
+    C_x = (dy.rayleigh_damping(cut.M_shafts, cut.K_shafts, a, b).astype(ld)
+           + dy.rayleigh_damping(cut.M_joint, cut.K_joint, a, b).astype(ld))
+    H_exact = dy.frf_direct(M_x, K_x, C_x, frame.drive, frame.drive, f)
+    assert frf_error(H, H_exact) < 1e-8
+
+
 def _coupled_frequencies(frame, n_modes):
-    cut = split(frame)
-    cb = dy.craig_bampton(*(cut.joint(x) for x in frame.parts["joint"]), cut.b_joint, n_modes)
-    Mc, Kc = dy.couple_superelement(*(cut.shaft(x) for x in frame.parts["shaft"]), cut.b_shaft, cb)
-    assert Mc.shape[0] == len(cut.shaft_dofs) + n_modes
+    cb = dy.craig_bampton(*frame.cut.joint_matrices()[:2], IFACE, n_modes)
+    Mc, Kc = dy.couple_superelement(*frame.cut.shaft_matrices()[:2], IFACE, cb)
+    assert Mc.shape[0] == len(frame.cut.shafts) + n_modes
     w2 = sla.eigh(Kc.toarray(), Mc.toarray(), eigvals_only=True)
     return np.sqrt(np.clip(w2, 0, None)) / (2 * np.pi), cb
 
@@ -398,21 +439,21 @@ def _full_frequencies(frame):
 
 def test_shafts_plus_full_superelement_have_the_full_spectrum(small_seed):
     f_full = _full_frequencies(small_seed)
-    f_cb, _ = _coupled_frequencies(small_seed, len(split(small_seed).joint_dofs) - 12)
+    f_cb, _ = _coupled_frequencies(small_seed, len(small_seed.cut.joint) - 12)
     nz = small_seed.n_zero
     np.testing.assert_allclose(f_cb[nz:], f_full[nz:], rtol=1e-8)
 
 
-def test_seed_superelement_needs_55_fixed_interface_modes(seed):
+def test_seed_superelement_needs_54_fixed_interface_modes(seed):
     """Below 200 Hz the seed joint has 33 fixed-interface modes of its own; within 0.1 % takes
-    55 (up to 387 Hz), 50 are 0.37 % off."""
+    54 (up to 387 Hz), 53 are 0.25 % off (crosscheck.frf searches every N)."""
     f_full = _full_frequencies(seed)
     band = np.flatnonzero(f_full < 200.0)[seed.n_zero:]
     errors = {}
-    for n in (50, 55):
+    for n in (53, 54):
         f_cb, cb = _coupled_frequencies(seed, n)
         errors[n] = np.max(np.abs(f_cb[band] - f_full[band]) / f_full[band])
-    assert errors[55] < 1e-3 < errors[50]
+    assert errors[54] < 1e-3 < errors[53]
     assert 300.0 < cb.fixed_interface_hz[-1] < 400.0
 
 
@@ -435,8 +476,7 @@ LABELS = [f"{node}.{d}" for node in ("input_shaft_end", "output_shaft_start")
 
 
 def test_export_superelement_round_trips(small_seed, tmp_path):
-    cut = split(small_seed)
-    cb = dy.craig_bampton(*(cut.joint(x) for x in small_seed.parts["joint"]), cut.b_joint, 5)
+    cb = dy.craig_bampton(*small_seed.cut.joint_matrices()[:2], IFACE, 5)
     paths = dy.export_superelement(tmp_path, cb, LABELS)
     assert sorted(p.name for p in paths) == sorted(
         ["superelement.npz", "superelement_M.mtx", "superelement_K.mtx", "superelement_T.mtx",
@@ -453,10 +493,9 @@ def test_export_superelement_round_trips(small_seed, tmp_path):
 
 
 def test_export_dynamic_stiffness_round_trips(small_seed, tmp_path):
-    cut = split(small_seed)
-    M, K = (cut.joint(x) for x in small_seed.parts["joint"])
+    M, K, _ = small_seed.cut.joint_matrices()
     f = [10.0, 20.0, 30.5]
-    D = dy.dynamic_stiffness(M, K, dy.rayleigh_damping(M, K, 0.5, 1e-5), cut.b_joint, f)
+    D = dy.dynamic_stiffness(M, K, dy.rayleigh_damping(M, K, 0.5, 1e-5), IFACE, f)
     dy.export_dynamic_stiffness(tmp_path, f, D, LABELS)
     data = np.load(tmp_path / "dynstiff.npz")
     np.testing.assert_array_equal(data["D"], D)

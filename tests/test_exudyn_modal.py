@@ -10,14 +10,13 @@ from __future__ import annotations
 import math
 from collections import namedtuple
 
+import exudyn  # noqa: F401  (a hard dependency: a broken install fails, never skips)
 import numpy as np
 import pytest
 
-pytest.importorskip("exudyn")
-ujfe = pytest.importorskip("ujfe")
-
-from crosscheck import exudyn_beams, modal  # noqa: E402
-from crosscheck.group import GroupOptions  # noqa: E402
+import ujfe
+from crosscheck import exudyn_beams, modal
+from crosscheck.group import GroupOptions
 
 BETA1_L = 1.8751040687119611   # first root of cos(x) cosh(x) = -1 (clamped-free beam)
 

@@ -199,15 +199,9 @@ def test_sweep_table_and_figure():
     assert isinstance(figure, Figure) and len(figure.axes) == 2
 
 
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def test_sweep_command_writes_csv_and_png(capsys, tmp_path):
+def test_sweep_command_writes_csv_and_png(cli, tmp_path):
     out = tmp_path / "sweep"
-    code, stdout, err = run(capsys, "sweep", "case1", "--alpha", "20", "--psi", "0:90:90",
+    code, stdout, err = cli("sweep", "case1", "--alpha", "20", "--psi", "0:90:90",
                             "--modes", "3", "--out", str(out))
     assert (code, err) == (0, "")
     assert stdout.splitlines() == [str(out / "sweep.csv"), str(out / "sweep.png")]
@@ -217,8 +211,8 @@ def test_sweep_command_writes_csv_and_png(capsys, tmp_path):
     assert sorted(p.name for p in out.iterdir()) == ["sweep.csv", "sweep.png"]
 
 
-def test_sweep_command_prints_the_table_without_out(capsys):
-    code, stdout, err = run(capsys, "sweep", "case1", "--alpha", "20", "--psi", "0:90:90",
+def test_sweep_command_prints_the_table_without_out(cli):
+    code, stdout, err = cli("sweep", "case1", "--alpha", "20", "--psi", "0:90:90",
                             "--modes", "2")
     lines = stdout.splitlines()
     assert (code, err) == (0, "")
@@ -241,17 +235,17 @@ def test_sweep_command_prints_the_table_without_out(capsys):
     (["--alpha", "nan"], "joint.alpha_deg: a finite number in [0, 90) [deg], got nan"),
     (["--modes", "0"], "modes: an integer >= 1, got 0"),
 ])
-def test_bad_sweep_input_gives_one_line_exit_2_and_writes_nothing(capsys, tmp_path, argv, message):
+def test_bad_sweep_input_gives_one_line_exit_2_and_writes_nothing(cli, tmp_path, argv, message):
     out = tmp_path / "sweep"
-    code, stdout, err = run(capsys, "sweep", "case1", *argv, "--out", str(out))
+    code, stdout, err = cli("sweep", "case1", *argv, "--out", str(out))
     assert (code, stdout, err) == (2, "", message + "\n")
     assert not out.exists()
 
 
-def test_sweep_out_must_be_a_directory(capsys, tmp_path):
+def test_sweep_out_must_be_a_directory(cli, tmp_path):
     out = tmp_path / "taken"
     out.write_text("a file")
-    code, stdout, err = run(capsys, "sweep", "case1", "--out", str(out))
+    code, stdout, err = cli("sweep", "case1", "--out", str(out))
     assert (code, stdout, err) == (2, "", f"out: a directory for sweep.csv and sweep.png, "
                                           f"got {str(out)!r}\n")
     assert out.read_text() == "a file"
@@ -269,7 +263,8 @@ def test_bad_sweep_argument_gives_one_line_and_exit_2(capsys):
 
 def test_quick_inclined_crosscheck_passes_its_gates():
     """Brief: the reduced group (α = 20°, ψ = 45° only; levels 1x–4x; 12 modes)."""
-    pytest.importorskip("exudyn")
+    import exudyn  # noqa: F401  (a hard dependency: a broken install fails, never skips)
+
     from crosscheck import inclined, modal
     from crosscheck.group import GroupOptions
 

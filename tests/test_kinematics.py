@@ -9,6 +9,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from crosscheck import kinematics_exudyn as ke
+from crosscheck import kinematics_pinocchio as kp
 from crosscheck.group import GroupOptions
 from ujfe import kinematics as kin
 from ujfe.errors import InputError
@@ -153,7 +155,6 @@ def test_bad_alpha_in_radians_and_bad_psi():
 # --- engines at reduced sampling ------------------------------------------------------------
 
 def test_pinocchio_gates():
-    kp = pytest.importorskip("crosscheck.kinematics_pinocchio")
     psi = np.linspace(0.0, 2 * math.pi, 720, endpoint=False)
     for a in np.radians([0.0, 33.0, 60.0]):
         sweep = kp.sweep(a, psi)
@@ -164,7 +165,6 @@ def test_pinocchio_gates():
 
 def test_pinocchio_driving_torque():
     """Torque to drive a rigid output inertia at constant speed: I · θ'' · θ'/ψ' (power balance)."""
-    kp = pytest.importorskip("crosscheck.kinematics_pinocchio")
     psi = np.linspace(0.0, math.pi, 37)
     w, a = 100 * math.pi, math.radians(40.0)
     inertia = kp.shaft_inertia(mass=0.6, radius=0.005, length=1.0, start=0.025)
@@ -177,7 +177,6 @@ def test_pinocchio_driving_torque():
 @pytest.mark.parametrize("speed", [math.radians(30.0), 100 * math.pi])
 def test_exudyn_gates(speed):
     """Half an input turn, 3600 steps per turn, at 30 °/s and at 3000 rpm."""
-    ke = pytest.importorskip("crosscheck.kinematics_exudyn")
     a = math.radians(40.0)
     run = ke.simulate(a, speed, revolutions=0.5, steps_per_revolution=3600)
     assert (run.freedom, run.redundant) == (0, 0)  # driven mechanism, each freedom once

@@ -40,16 +40,31 @@ def test_the_two_mechanisms_of_the_clamped_joint_turn_about_the_pins():
     model = ujfe.load_case("case1")
     modes = model.modal(4)
     assert modes.zero_modes == 2 and list(modes.is_zero) == [True, True, False, False]
-    shapes = modes.shapes[:, :, :2]
-    centre = model.mesh.named["cross_centre"]
+    shapes = modes.shapes[:, :, :2]                 # (node, ux … rz, zero mode)
+    mesh = model.mesh
+    centre = mesh.named["cross_centre"]
+
+    def nodes_of(*parts):
+        return np.unique(mesh.elements[np.isin(mesh.part, parts)])
+
     # in the span of the two zero modes: the cross turns about Z (pin 1) and the output side
     # turns about Y (pin 2) relative to it; nothing moves on the input side
-    input_side = np.flatnonzero(np.isin(np.arange(len(model.mesh.nodes)),
-                                        model.mesh.elements[np.isin(model.mesh.part, ["input_shaft", "input_yoke"])]))
+    input_side = nodes_of("input_shaft", "input_yoke")
     assert np.abs(shapes[input_side]).max() < 1e-8 * np.abs(shapes).max()
-    cross_rotation = shapes[centre, 3:]
+    cross_rotation = shapes[centre, 3:]             # (rx ry rz, zero mode)
     assert np.linalg.matrix_rank(cross_rotation, tol=1e-6 * np.abs(cross_rotation).max()) == 1
     assert abs(cross_rotation[0]).max() < 1e-8 * abs(cross_rotation[2]).max()   # no twist about X
+    # ... nor a turn about Y: every cross rotation in the span is along Z, the pin 1 axis
+    assert abs(cross_rotation[1]).max() < 1e-8 * abs(cross_rotation[2]).max()
+    # relative to the cross, every output-side node turns about Y (pin 2) in every zero mode
+    output_side = nodes_of("output_yoke", "output_shaft")
+    assert mesh.named["output_end"] in output_side
+    relative = shapes[output_side, 3:] - cross_rotation       # (node, rx ry rz, zero mode)
+    assert np.abs(relative[:, [0, 2]]).max() < 1e-8 * np.abs(relative[:, 1]).max()
+    # and the two turns are independent: some combination turns the cross about Z with the
+    # output side following it, another turns the output side about Y with the cross at rest
+    turns = np.array([cross_rotation[2], relative[output_side == mesh.named["output_end"], 1][0]])
+    assert np.linalg.matrix_rank(turns, tol=1e-6 * np.abs(turns).max()) == 2
 
 
 def test_matrices_are_symmetric_and_mass_positive_definite():
@@ -66,7 +81,7 @@ def test_rigid_body_modes_carry_the_total_mass():
     modes = model.modal(8)
     assert modes.zero_modes == 8
     # the zero modes span the rigid translations: their mass-weighted projection gives Σ ρAL
-    T, M = model.T, model.M
+    T = model.T
     for axis in range(3):
         u = np.zeros((len(mesh.nodes), 6))
         u[:, axis] = 1.0

@@ -35,4 +35,7 @@ def test_random_joints_are_symmetric_definite_and_have_two_mechanisms(params):
     np.linalg.cholesky(M.toarray())
     assert model.zero_mode_count == 2
     w2 = model.modal(3).omega2
-    assert np.all(np.abs(w2[:2]) < 1e-4 * w2[2])     # round-off far below the first elastic mode
+    # round-off far below the first elastic mode: measured ≤ 6.4e-6 over 3800 examples (median
+    # 3e-11), the worst on Ø 4 mm, 1.9 m shafts whose first elastic mode is at 0.06 Hz; 1e-5
+    # in ω² is 0.3 % in frequency, so a genuinely soft mode does not pass for a mechanism
+    assert np.all(np.abs(w2[:2]) < 1e-5 * w2[2])
