@@ -205,7 +205,8 @@ def test_dynstiff_is_the_joints_dynamic_stiffness(cli, tmp_path, case1, rayleigh
 @pytest.mark.parametrize("argv, message", [
     (FRF + ["--node", "99"], "node: a node id in [0, 40], got 99"),
     (FRF + ["--node", "-1"], "node: a node id in [0, 40], got -1"),
-    (FRF + ["--dof", "x,w"], "dof: a comma-separated list of x, y, z, got 'x,w'"),
+    (FRF + ["--dof", "x,w"], "dof: a comma-separated list of distinct x, y, z, got 'x,w'"),
+    (FRF + ["--dof", "x,x"], "dof: a comma-separated list of distinct x, y, z, got 'x,x'"),
     (FRF + ["--fmax", "0"], "fmax: a finite frequency > fmin (0 Hz), got 0.0"),
     (FRF + ["--fmin", "50", "--fmax", "20"], "fmax: a finite frequency > fmin (50 Hz), got 20.0"),
     (FRF + ["--fmax", "inf"], "fmax: a finite frequency > fmin (0 Hz), got inf"),

@@ -25,6 +25,7 @@ from ujfe.model import Model
 JOINT_PARTS = ("input_yoke", "cross_pin", "output_yoke")
 INTERFACE_NODES = ("input_shaft_end", "output_shaft_start")
 DIRECTIONS = {"x": 0, "y": 1, "z": 2}
+MAX_FRF_DOFS = 5000       # every mode is solved, densely: O(n³) time, O(n²) memory
 
 
 def node_coordinates(model: Model, node: int) -> np.ndarray:
@@ -101,8 +102,12 @@ def drive_point_frf(model: Model, node: int, directions: list[str], freqs_hz: np
     ``zeta``; zero modes undamped. Columns: frequency_hz, then |H| and phase [deg] per DOF."""
     model._check_node(node)
     unknown = [d for d in directions if d not in DIRECTIONS]
-    if unknown or not directions:
-        raise InputError(f"dof: a comma-separated list of x, y, z, got {','.join(directions)!r}")
+    if unknown or not directions or len(set(directions)) != len(directions):
+        raise InputError(f"dof: a comma-separated list of distinct x, y, z, "
+                         f"got {','.join(directions)!r}")
+    if model.free_dofs > MAX_FRF_DOFS:
+        raise InputError(f"case: at most {MAX_FRF_DOFS} free DOF for an FRF by superposition of "
+                         f"every mode (a dense solve), got {model.free_dofs}")
     modes = model.modal()
     phi = modes.shapes.reshape(6 * len(model.mesh.nodes), -1)
     index = node_dofs(node)[[DIRECTIONS[d] for d in directions]]
