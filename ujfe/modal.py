@@ -46,10 +46,11 @@ def eigen_solve(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
         Kd, Md = K.toarray(), M.toarray()
         sigma = spectral_shift(Kd, Md)
         nu, vectors = sla.eigh(Md, Kd - sigma * Md)
+        # eigh makes vᵀ(K − σM)v = 1, so vᵀMv = ν: M-normalise in place, without another
+        # product or array (a new 220² result cost 0.4 ms, more than the division itself)
+        vectors /= np.sqrt(nu)
         order = slice(n - 1, n - k - 1 if n > k else None, -1)     # largest ν = lowest ω²
-        nu, vectors = nu[order], vectors[:, order]
-        # eigh makes vᵀ(K − σM)v = 1, so vᵀMv = ν: M-normalise without another product
-        return sigma + 1.0 / nu, vectors / np.sqrt(nu)
+        return sigma + 1.0 / nu[order], vectors[:, order]
     if method == "sparse":
         sigma = SPARSE_SHIFT
         # eigsh in shift-invert mode returns ω² directly, nearest σ first; a fixed start
