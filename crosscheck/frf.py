@@ -99,15 +99,22 @@ def modal_vs_direct(case: str, result: GroupResult) -> dict:
     H_direct = dynamics.frf_direct(model.M_reduced, model.K_reduced, C, dofs, dofs, freqs)
     errors = norm_error(H_modal, H_direct)
     n_res = len(freqs) - len(UNIFORM_HZ)
-    for i, d in enumerate("xyz"):
-        result.checks.append(gate(
-            f"{GROUP}.{case}.modal_vs_direct.{d}{d}", GROUP, "receptance, norm-wise relative",
-            "direct sparse solve", float(errors[i, i]), 0.0, MODAL_VS_DIRECT, "abs",
-            f"all {len(omega)} modes, Rayleigh a = {a:.4g} 1/s, b = {b:.4g} s, "
-            f"{len(UNIFORM_HZ)} points over 1–200 Hz + the {n_res} natural frequencies below "
-            f"200 Hz"))
+    result.checks += drive_point_rows(
+        f"{case}.modal_vs_direct", "direct sparse solve", errors, MODAL_VS_DIRECT,
+        lambda i: f"all {len(omega)} modes, Rayleigh a = {a:.4g} 1/s, b = {b:.4g} s, "
+                  f"{len(UNIFORM_HZ)} points over 1–200 Hz + the {n_res} natural frequencies "
+                  f"below 200 Hz")
     return {"model": model, "modes": modes, "rayleigh": (a, b), "dofs": dofs, "H": H_direct,
             "freqs": freqs}
+
+
+def drive_point_rows(name: str, reference: str, errors: np.ndarray, tolerance: float,
+                     detail) -> list:
+    """One gate per drive-point receptance H_xx, H_yy, H_zz: the diagonal of ``errors``
+    (norm-wise relative), ``detail(i)`` the row's detail."""
+    return [gate(f"{GROUP}.{name}.{d}{d}", GROUP, "receptance, norm-wise relative", reference,
+                 float(errors[i, i]), 0.0, tolerance, "abs", detail(i))
+            for i, d in enumerate("xyz")]
 
 
 def _modal_with_rigid_damping(omega, vectors, dofs, zeta, a, freqs) -> np.ndarray:
@@ -144,14 +151,12 @@ def coupled_through_dynamic_stiffness(case: str, base: dict, result: GroupResult
     H_exact = dynamics.frf_direct(M_x, K_x, C_x, dofs, dofs, freqs)
     against_exact = norm_error(H, H_exact)
     floor = norm_error(base["H"], H_exact)
-    for i, d in enumerate("xyz"):
-        result.checks.append(gate(
-            f"{GROUP}.{case}.dynamic_stiffness.{d}{d}", GROUP, "receptance, norm-wise relative",
-            "full model, direct solve", float(errors[i, i]), 0.0, COUPLED_TOLERANCE, "abs",
-            f"shafts ({len(split.shafts)} coordinates) + D(ω) 12×12 of the joint "
-            f"({len(split.joint) - 12} interior coordinates), D in extended precision; "
-            f"{against_exact[i, i]:.1e} against the parts summed in extended precision, which "
-            f"the double full model is {floor[i, i]:.1e} off"))
+    result.checks += drive_point_rows(
+        f"{case}.dynamic_stiffness", "full model, direct solve", errors, COUPLED_TOLERANCE,
+        lambda i: f"shafts ({len(split.shafts)} coordinates) + D(ω) 12×12 of the joint "
+                  f"({len(split.joint) - 12} interior coordinates), D in extended precision; "
+                  f"{against_exact[i, i]:.1e} against the parts summed in extended precision, "
+                  f"which the double full model is {floor[i, i]:.1e} off")
 
 
 def craig_bampton_modes(case: str, base: dict, result: GroupResult) -> None:
