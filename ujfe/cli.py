@@ -115,8 +115,8 @@ def cmd_export(args) -> None:
 
 def cmd_sweep(args) -> None:
     """Frequencies against ψ: DIR/sweep.csv and DIR/sweep.png with --out, else the table."""
-    if args.out is not None and Path(args.out).exists() and not Path(args.out).is_dir():
-        raise InputError(f"out: a directory for sweep.csv and sweep.png, got {args.out!r}")
+    if args.out is not None:
+        _out_directory(args.out, "sweep.csv and sweep.png")
     table = frequency_sweep(args.case, psi_range(args.psi), args.alpha, args.modes, beam=args.beam)
     if args.out is None:
         counts = ", ".join(map(str, sorted(table["zero_modes"].unique())))
