@@ -53,7 +53,10 @@ def constraint_transformation(n_nodes: int, pin_joints, fixed: np.ndarray) -> sp
                          shape=(n_dofs, len(independent) + len(pin_joints))).tocsr()
 
 
-def reduce(matrix: sp.spmatrix, T: sp.csr_matrix) -> sp.csr_matrix:
-    """Tᵀ A T (CSR). Symmetric A gives a result symmetric to round-off (1.4e-16 of its largest
-    entry measured at 100,000 DOF), which every solver used here tolerates."""
-    return (T.T.tocsr() @ matrix @ T).tocsr()
+def reduce(matrix: sp.spmatrix, T: sp.csr_matrix,
+           T_transposed: sp.csr_matrix | None = None) -> sp.csr_matrix:
+    """Tᵀ A T (CSR); ``T_transposed`` is Tᵀ as CSR when the caller reduces several matrices.
+    Symmetric A gives a result symmetric to round-off (1.4e-16 of its largest entry measured
+    at 100,000 DOF), which every solver used here tolerates."""
+    Tt = T.T.tocsr() if T_transposed is None else T_transposed
+    return (Tt @ matrix @ T).tocsr()

@@ -45,7 +45,8 @@ def eigen_solve(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
         # all modes then slice: the subset driver (gvx) is many times slower on this pencil
         Kd, Md = K.toarray(), M.toarray()
         sigma = spectral_shift(Kd, Md)
-        nu, vectors = sla.eigh(Md, Kd - sigma * Md)
+        # finite by construction (validated parameters), so LAPACK's input scan is skipped
+        nu, vectors = sla.eigh(Md, Kd - sigma * Md, check_finite=False)
         # eigh makes vᵀ(K − σM)v = 1, so vᵀMv = ν: M-normalise in place, without another
         # product or array (a new 220² result cost 0.4 ms, more than the division itself)
         vectors /= np.sqrt(nu)

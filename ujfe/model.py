@@ -123,12 +123,16 @@ class Model:
                                          fixed_dofs(self.mesh))
 
     @cached_property
+    def _T_transposed(self) -> sp.csr_matrix:
+        return self.T.T.tocsr()
+
+    @cached_property
     def K_reduced(self) -> sp.csr_matrix:
-        return reduce(self.K, self.T)
+        return reduce(self.K, self.T, self._T_transposed)
 
     @cached_property
     def M_reduced(self) -> sp.csr_matrix:
-        return reduce(self.M, self.T)
+        return reduce(self.M, self.T, self._T_transposed)
 
     @property
     def free_dofs(self) -> int:
