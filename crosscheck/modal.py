@@ -24,7 +24,6 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 import pandas as pd
@@ -223,12 +222,9 @@ def case_model(case: str, level: int, **changes):
     return ujfe.load_case(case, refine=level, **changes)
 
 
-@lru_cache(maxsize=None)
 def ujfe_modes(case: str, level: int, n_modes: int, **changes) -> LevelModes:
     """ujfe's first ``n_modes`` elastic modes of ``case`` at ``level`` (``changes``: parameter
-    overrides as ujfe.load_case, e.g. ``alpha_deg``). Cached, with the exudyn modes that
-    ``add_exudyn_modes`` adds to it: the frf group's exudyn reference is this group's case1
-    solution, not a second one."""
+    overrides as ujfe.load_case, e.g. ``alpha_deg``)."""
     model = case_model(case, level, **changes)
     start = time.perf_counter()
     native = model.modal(model.zero_mode_count + n_modes)
@@ -241,11 +237,8 @@ def ujfe_modes(case: str, level: int, n_modes: int, **changes) -> LevelModes:
 
 def add_exudyn_modes(modes: LevelModes) -> None:
     """exudyn's zero-mode count and elastic modes on the same mesh, ``EXUDYN_SPARE`` times as
-    many as ujfe's (the pairing picks among them); nothing to do when already added."""
+    many as ujfe's (the pairing picks among them)."""
     from crosscheck import exudyn_beams
-
-    if modes.exudyn_f is not None:
-        return
 
     wanted = EXUDYN_SPARE * len(modes.ujfe_f)
     start = time.perf_counter()
