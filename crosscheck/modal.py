@@ -554,7 +554,7 @@ def reason(failure: Exception) -> str:
 def exudyn_available() -> str | None:
     """None when exudyn imports, else the reason it does not."""
     try:
-        import exudyn  # noqa: F401
+        import exudyn  # noqa: F401 (importing is the check)
     except Exception as failure:  # any import failure is an engine failure, reported
         return f"exudyn unavailable: {type(failure).__name__}: {failure}"
     return None
@@ -618,9 +618,8 @@ def run(options: GroupOptions) -> GroupResult:
         try:
             outcome = run_case(case, levels, n_gated, missing)
         except Exception as failure:  # ujfe itself raising: reported for both parts
-            reason = f"ujfe: {reason(failure)}"
-            result.checks += (modal_failure_rows(case, reason)
-                              + static_failure_rows(case, reason))
+            why = f"ujfe: {reason(failure)}"
+            result.checks += modal_failure_rows(case, why) + static_failure_rows(case, why)
             continue
         result.checks.extend(outcome["checks"])
         result.native.update(outcome["native"])

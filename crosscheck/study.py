@@ -80,7 +80,7 @@ def table_4_4(geometry: str) -> tuple[pd.DataFrame, str | None]:
                           "study_matlab_hz": TABLE_4_4_MATLAB, "ujfe_hz": native,
                           f"exudyn_{EXUDYN_LEVEL}x_hz": rebuilt})
     frame["ujfe_vs_study_fe"] = _relative(native, TABLE_4_4_FE)
-    frame[f"exudyn_vs_study_fe"] = _relative(rebuilt, TABLE_4_4_FE)
+    frame["exudyn_vs_study_fe"] = _relative(rebuilt, TABLE_4_4_FE)
     frame["study_matlab_vs_fe"] = _relative(TABLE_4_4_MATLAB, TABLE_4_4_FE)
     return frame, failure
 

@@ -226,3 +226,14 @@ def test_engine_failure_gives_error_rows_never_a_pass(monkeypatch):
     assert result.checks and all(c.status == "error" for c in result.checks)
     assert all("simulated exudyn failure" in c.detail for c in result.checks)
     assert result.native  # ujfe's own values do not depend on exudyn
+
+
+def test_ujfe_failing_on_a_case_gives_error_rows_for_both_parts(monkeypatch):
+    def broken(*args, **kwargs):
+        raise RuntimeError("singular stiffness")
+    monkeypatch.setattr(modal, "run_case", broken)
+    result = modal.run(GroupOptions(cases=("case1",), quick=True))
+    assert {c.id for c in result.checks} >= {"modal.case1.mechanism_count",
+                                            "modal.case1.static.flexibility"}
+    assert all(c.status == "error" and c.detail == "ujfe: RuntimeError: singular stiffness"
+               for c in result.checks)

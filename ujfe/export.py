@@ -7,7 +7,6 @@ import os
 import tempfile
 from pathlib import Path
 
-import numpy as np
 import scipy.io
 
 from ujfe.assembly import DOF_NAMES
