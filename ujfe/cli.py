@@ -26,11 +26,9 @@ from ujfe.export import export_json, export_mtx, write_atomically
 from ujfe.geometry import SUPPORT_KINDS
 from ujfe.substructure import drive_point_frf, split_joint
 from ujfe.sweep import frequency_matrix, frequency_sweep, psi_range, sweep_figure
-from ujfe.validation import integer
 
 STUDY_CASES = ("case1", "case2", "case3", "case4")   # Table 4.2 on the canonical geometry
 CASES_BAND_HZ = 100.0
-MAX_POINTS = 100_000      # FRF frequencies: 100,000 × 220 modes of complex sums is 350 MB
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -177,15 +175,7 @@ def cmd_frf(args) -> None:
         raise InputError("out: a file path for the plot, required with --format png, got none")
     if args.out is not None and Path(args.out).is_dir():
         raise InputError(f"out: a file path, not a directory, got {args.out!r}")
-    if not (math.isfinite(args.fmin) and args.fmin >= 0.0):
-        raise InputError(f"fmin: a finite frequency >= 0 [Hz], got {args.fmin!r}")
-    if not (math.isfinite(args.fmax) and args.fmax > args.fmin):
-        raise InputError(f"fmax: a finite frequency > fmin ({args.fmin:g} Hz), "
-                         f"got {args.fmax!r}")
-    points = integer("points", args.points, minimum=2)
-    if points > MAX_POINTS:
-        raise InputError(f"points: an integer in [2, {MAX_POINTS}], got {points}")
-    freqs = frequency_grid(args.fmin, args.fmax, points)
+    freqs = frequency_grid(args.fmin, args.fmax, args.points)
     if not (math.isfinite(args.damping) and args.damping >= 0.0):
         raise InputError(f"damping: a finite modal damping ratio >= 0 (0.01 = 1 %), "
                          f"got {args.damping!r}")

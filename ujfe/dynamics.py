@@ -11,6 +11,7 @@ natural angular frequencies ``omega`` and eigenvalues λ in rad/s; Rayleigh ``a`
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -22,6 +23,7 @@ import scipy.sparse.linalg as spla
 
 from ujfe.errors import InputError
 from ujfe.modal import eigen_solve
+from ujfe.validation import integer
 
 DEFAULT_ZETA = 0.01          # modal damping ratio of the study's FRFs (1 %)
 DEFAULT_FMAX_HZ = 200.0      # the study's FRF band, 0–200 Hz
@@ -37,14 +39,21 @@ COUPLED_REFINEMENT_STEPS = 1
 SCHUR_REFINEMENT_STEPS = 1
 
 
+MAX_POINTS = 100_000      # FRF frequencies: 100,000 × 220 modes of complex sums is 350 MB
+
+
 def frequency_grid(fmin_hz: float = 0.0, fmax_hz: float = DEFAULT_FMAX_HZ,
                    points: int = DEFAULT_POINTS) -> np.ndarray:
-    """``points`` equally spaced excitation frequencies [Hz] from ``fmin_hz`` to ``fmax_hz``."""
-    if not 0.0 <= fmin_hz < fmax_hz:
-        raise InputError(f"fmax: greater than fmin >= 0, got fmin={fmin_hz!r}, fmax={fmax_hz!r}")
-    if points < 2:
-        raise InputError(f"points: an integer >= 2, got {points!r}")
-    return np.linspace(fmin_hz, fmax_hz, int(points))
+    """``points`` equally spaced excitation frequencies [Hz] from ``fmin_hz`` to ``fmax_hz``
+    (at most ``MAX_POINTS``); a bad argument is an InputError naming it."""
+    if not (math.isfinite(fmin_hz) and fmin_hz >= 0.0):
+        raise InputError(f"fmin: a finite frequency >= 0 [Hz], got {fmin_hz!r}")
+    if not (math.isfinite(fmax_hz) and fmax_hz > fmin_hz):
+        raise InputError(f"fmax: a finite frequency > fmin ({fmin_hz:g} Hz), got {fmax_hz!r}")
+    points = integer("points", points, minimum=2)
+    if points > MAX_POINTS:
+        raise InputError(f"points: an integer in [2, {MAX_POINTS}], got {points}")
+    return np.linspace(fmin_hz, fmax_hz, points)
 
 
 def _frequencies(freqs_hz) -> np.ndarray:
