@@ -73,8 +73,9 @@ def frequency_sweep(case: str | Path, psi_deg, alpha_deg: float | None = None,
 
     ``case``, ``beam``, ``refine``, ``changes`` as ``ujfe.load_case``. Returns one row per ψ
     and elastic mode: ``alpha_deg``, ``psi_deg`` [deg], ``mode`` (elastic mode number, 1 =
-    lowest), ``frequency_hz`` [Hz], ``dominant`` direction and ``share_*`` mass-weighted shares (``ModalResult.participation``)
-    (``ModalResult.table``), and ``zero_modes``, the mechanism count of that ψ. Every input is
+    lowest), ``frequency_hz`` [Hz], ``dominant`` direction and the ``share_*`` mass-weighted
+    shares of ``ModalResult.table``, and ``zero_modes``, the mechanism count of that ψ. Every
+    input is
     checked (InputError) before the first eigen-solution.
     """
     n_modes = integer("modes", n_modes)
