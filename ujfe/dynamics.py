@@ -246,7 +246,7 @@ def _refined_solve(Z, Z_ext, F: np.ndarray, steps: int = 1, extended: bool = Fal
     """Z⁻¹ F by sparse LU of the double-precision Z plus ``steps`` steps of iterative
     refinement whose residual F − Z_ext x is formed with ``Z_ext``, the same matrix in extended
     precision (``np.clongdouble``; it may hold digits Z has lost to rounding). Why: near the
-    first resonances of the compact joint Z is ill-conditioned (the stiff 7 mm pin elements
+    first resonances of the compact joint Z is ill-conditioned (the stiff 7 mm yoke elements
     beside 1 m shafts); the plain LU solution of case1 differed from the same system solved
     another way by 2.5e-8 relative at the peaks, the refined one by 1.4e-9 (``crosscheck.frf``'s
     coupling gate, measured). ``extended``: accumulate the corrections, and return x, in
