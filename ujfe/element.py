@@ -29,48 +29,49 @@ def _two_node(c: np.ndarray, pattern: np.ndarray) -> np.ndarray:
     return c[:, None, None] * pattern
 
 
+# A bending plane's 4×4 matrices (DOF v1, θ1, v2, θ2; θ = dv/dx) as signed 1-based indices
+# into a list of terms: every entry is ± one term, so one gather builds the matrices of all
+# elements and both planes (a nested np.array of per-element arrays cost 4× as much).
+STIFFNESS_LAYOUT = np.array([[1, 2, -1, 2], [2, 3, -2, 4], [-1, -2, 1, -2], [2, 4, -2, 3]])
+ROTARY_LAYOUT = STIFFNESS_LAYOUT
+TRANSLATIONAL_LAYOUT = np.array([[1, 2, 3, -4], [2, 5, 4, -6], [3, 4, 1, -2], [-4, -6, -2, 5]])
+
+
+def _laid_out(terms: np.ndarray, layout: np.ndarray) -> np.ndarray:
+    """(..., 4, 4) matrices from (..., m) terms and a signed 1-based ``layout``."""
+    return np.sign(layout) * terms[..., np.abs(layout) - 1]
+
+
 def _bending_stiffness(EI: np.ndarray, L: np.ndarray, phi: np.ndarray) -> np.ndarray:
-    """(n, 4, 4) stiffness of one bending plane, DOF (v1, θ1, v2, θ2), θ = dv/dx."""
+    """(..., n, 4, 4) stiffness of a bending plane, DOF (v1, θ1, v2, θ2), θ = dv/dx;
+    ``EI``, ``phi`` (..., n), ``L`` (n,)."""
+    L2 = np.broadcast_to(L**2, phi.shape)
+    terms = np.stack([np.full(phi.shape, 12.0), np.broadcast_to(6 * L, phi.shape),
+                      (4 + phi) * L2, (2 - phi) * L2], axis=-1)
     c = EI / ((1.0 + phi) * L**3)
-    z = np.zeros_like(L)
-    k = np.array([
-        [12 + z, 6 * L, -12 + z, 6 * L],
-        [6 * L, (4 + phi) * L**2, -6 * L, (2 - phi) * L**2],
-        [-12 + z, -6 * L, 12 + z, -6 * L],
-        [6 * L, (2 - phi) * L**2, -6 * L, (4 + phi) * L**2],
-    ])
-    return c[:, None, None] * np.moveaxis(k, -1, 0)
+    return c[..., None, None] * _laid_out(terms, STIFFNESS_LAYOUT)
 
 
 def _bending_mass(rhoA: np.ndarray, rhoI: np.ndarray, L: np.ndarray,
                   phi: np.ndarray) -> np.ndarray:
-    """(n, 4, 4) consistent mass of one bending plane: translational plus rotary inertia."""
-    p, p2 = phi, phi**2
-    t11 = 13 / 35 + 7 * p / 10 + p2 / 3
-    t12 = (11 / 210 + 11 * p / 120 + p2 / 24) * L
-    t13 = 9 / 70 + 3 * p / 10 + p2 / 6
-    t14 = (13 / 420 + 3 * p / 40 + p2 / 24) * L
-    t22 = (1 / 105 + p / 60 + p2 / 120) * L**2
-    t24 = (1 / 140 + p / 60 + p2 / 120) * L**2
-    trans = np.array([
-        [t11, t12, t13, -t14],
-        [t12, t22, t14, -t24],
-        [t13, t14, t11, -t12],
-        [-t14, -t24, -t12, t22],
-    ])
-    r11 = 6 / 5 + 0 * L
-    r12 = (1 / 10 - p / 2) * L
-    r22 = (2 / 15 + p / 6 + p2 / 3) * L**2
-    r24 = (-1 / 30 - p / 6 + p2 / 6) * L**2
-    rot = np.array([
-        [r11, r12, -r11, r12],
-        [r12, r22, -r12, r24],
-        [-r11, -r12, r11, -r12],
-        [r12, r24, -r12, r22],
-    ])
+    """(..., n, 4, 4) consistent mass of a bending plane: translational plus rotary inertia;
+    ``rhoI``, ``phi`` (..., n), ``rhoA``, ``L`` (n,)."""
+    p, p2, L2 = phi, phi**2, L**2
+    translational = np.stack([
+        13 / 35 + 7 * p / 10 + p2 / 3,
+        (11 / 210 + 11 * p / 120 + p2 / 24) * L,
+        9 / 70 + 3 * p / 10 + p2 / 6,
+        (13 / 420 + 3 * p / 40 + p2 / 24) * L,
+        (1 / 105 + p / 60 + p2 / 120) * L2,
+        (1 / 140 + p / 60 + p2 / 120) * L2], axis=-1)
+    rotary = np.stack([
+        np.full(p.shape, 6 / 5),
+        (1 / 10 - p / 2) * L,
+        (2 / 15 + p / 6 + p2 / 3) * L2,
+        (-1 / 30 - p / 6 + p2 / 6) * L2], axis=-1)
     scale = 1.0 / (1.0 + phi) ** 2
-    return (np.moveaxis(trans, -1, 0) * (rhoA * L * scale)[:, None, None]
-            + np.moveaxis(rot, -1, 0) * (rhoI / L * scale)[:, None, None])
+    return (_laid_out(translational, TRANSLATIONAL_LAYOUT) * (rhoA * L * scale)[..., None, None]
+            + _laid_out(rotary, ROTARY_LAYOUT) * (rhoI / L * scale)[..., None, None])
 
 
 def local_matrices(L, E, G, rho, A, Iy, Iz, J, kappa_y, kappa_z,
@@ -101,12 +102,16 @@ def local_matrices(L, E, G, rho, A, Iy, Iz, J, kappa_y, kappa_z,
     K[:, TORSION[:, None], TORSION] = _two_node(G * J / L, pair)
     M[:, AXIAL[:, None], AXIAL] = _two_node(rho * A * L, consistent_pair)
     M[:, TORSION[:, None], TORSION] = _two_node(rho * (Iy + Iz) * L, consistent_pair)
-    sign = np.outer(XZ_SIGNS, XZ_SIGNS)
-    K[:, BENDING_XY[:, None], BENDING_XY] = _bending_stiffness(E * Iz, L, phi_y)
-    K[:, BENDING_XZ[:, None], BENDING_XZ] = _bending_stiffness(E * Iy, L, phi_z) * sign
+    # both bending planes in one batch: xy (Iz, φ_y), then xz (Iy, φ_z) with its signs
+    phi = np.stack([phi_y, phi_z])
     rotary = 1.0 if rotary_inertia else 0.0
-    M[:, BENDING_XY[:, None], BENDING_XY] = _bending_mass(rho * A, rotary * rho * Iz, L, phi_y)
-    M[:, BENDING_XZ[:, None], BENDING_XZ] = _bending_mass(rho * A, rotary * rho * Iy, L, phi_z) * sign
+    k_bending = _bending_stiffness(E * np.stack([Iz, Iy]), L, phi)
+    m_bending = _bending_mass(rho * A, rotary * rho * np.stack([Iz, Iy]), L, phi)
+    sign = np.outer(XZ_SIGNS, XZ_SIGNS)
+    K[:, BENDING_XY[:, None], BENDING_XY] = k_bending[0]
+    K[:, BENDING_XZ[:, None], BENDING_XZ] = k_bending[1] * sign
+    M[:, BENDING_XY[:, None], BENDING_XY] = m_bending[0]
+    M[:, BENDING_XZ[:, None], BENDING_XZ] = m_bending[1] * sign
     return K, M
 
 
