@@ -25,8 +25,13 @@ def element_dofs(elements: np.ndarray) -> np.ndarray:
 
 
 def scatter_indices(dofs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """COO row and column indices of every entry of the (n_el, k, k) element matrices."""
+    """COO row and column indices (int32) of every entry of the (n_el, k, k) element matrices.
+
+    int32 because scipy.sparse stores indices of matrices this size (at most
+    ``validation.MAX_DOFS`` rows) as int32 and would otherwise copy int64 ones (12 µs of
+    the 100 µs COO → CSR of case1, measured)."""
     k = dofs.shape[1]
+    dofs = dofs.astype(np.int32)
     return np.repeat(dofs, k, axis=1).ravel(), np.tile(dofs, (1, k)).ravel()
 
 

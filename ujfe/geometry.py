@@ -159,12 +159,15 @@ class _MeshBuilder:
         new node after the interior ones); returns the member's node ids in order."""
         x0 = self.nodes[start]
         x1 = self.nodes[end] if isinstance(end, numbers.Integral) else np.asarray(end, dtype=float)
-        ids = [start] + [self.node(x0 + (x1 - x0) * k / n) for k in range(1, n)]
+        # interior points in one array operation (a few numpy calls per node were most of the
+        # mesh's cost), the same arithmetic x0 + (x1 − x0) · k / n per point
+        first = len(self.nodes)
+        self.nodes.extend(x0 + (x1 - x0) * np.arange(1, n)[:, None] / n)
+        ids = [start, *range(first, len(self.nodes))]
         ids.append(end if isinstance(end, numbers.Integral) else self.node(x1))
-        for a, b in zip(ids[:-1], ids[1:]):
-            self.elements.append((a, b))
-            self.part.append(COMPONENTS.index(part))
-            self.orientation.append(np.asarray(orientation, dtype=float))
+        self.elements.extend(zip(ids[:-1], ids[1:]))
+        self.part.extend([COMPONENTS.index(part)] * n)
+        self.orientation.extend([np.asarray(orientation, dtype=float)] * n)
         return ids
 
 
