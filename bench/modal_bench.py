@@ -34,7 +34,7 @@ import scipy.linalg as sla  # noqa: E402
 import scipy.sparse.linalg as spla  # noqa: E402
 
 import ujfe  # noqa: E402
-from ujfe.modal import SPARSE_SHIFT  # noqa: E402
+from ujfe.modal import SPARSE_SHIFT, lanczos_start  # noqa: E402
 
 
 def _timed(fn):
@@ -45,7 +45,7 @@ def _timed(fn):
 
 def seed_size(repeats: int = 30) -> dict:
     params = ujfe.read_case("case1")      # reading the case file is not part of the timing
-    totals, bare = [], []
+    totals, bare, owned = [], [], []
     for _ in range(repeats):
         def full():
             model = ujfe.Model(params)
@@ -53,21 +53,33 @@ def seed_size(repeats: int = 30) -> dict:
         t_total, (model, _) = _timed(full)
         K, M = model.K_reduced.toarray(), model.M_reduced.toarray()
         t_bare, _ = _timed(lambda: sla.eigh(K, M))
+        # the call the dense solver makes (ujfe.modal): Fortran-ordered arrays LAPACK may
+        # overwrite, so it copies neither; the copies are made outside the timing
+        Kf, Mf = np.asfortranarray(K), np.asfortranarray(M)
+        t_owned, _ = _timed(lambda: sla.eigh(Kf, Mf, overwrite_a=True, overwrite_b=True,
+                                             check_finite=False))
         totals.append(t_total)
         bare.append(t_bare)
-    total, eigh = statistics.median(totals), statistics.median(bare)
+        owned.append(t_owned)
+    total, eigh, eigh_owned = (statistics.median(t) for t in (totals, bare, owned))
     return {"free_dofs": model.free_dofs, "total_s": total, "bare_eigh_s": eigh,
-            "ratio": total / eigh, "target_ratio": 1.5}
+            "ratio": total / eigh, "target_ratio": 1.5,
+            "bare_eigh_no_copies_s": eigh_owned, "ratio_to_no_copies": total / eigh_owned}
 
 
 def _refined(refine: int, queue) -> None:
     # the first assembly in a fresh process also pays for first-touch page faults and lazy
     # imports; it is reported as assembly_cold_s, the timed one is the second
-    t_cold, _ = _timed(lambda: _assembled(refine))
+    # the cold model is dropped at once: kept alive, it made the timed assembly fault in
+    # fresh pages for everything (0.36 s instead of 0.15 s at 100,312 DOF)
+    t_cold = _timed(lambda: _assembled(refine))[0]
     t_assembly, model = _timed(lambda: _assembled(refine))
     t_modal, result = _timed(lambda: model.modal(20))
     K, M = model.K_reduced.tocsc(), model.M_reduced.tocsc()
-    t_bare, _ = _timed(lambda: spla.eigsh(K, 20, M, sigma=SPARSE_SHIFT, which="LM"))
+    # the solver's start vector, so that both run the same Lanczos iterations: with a random
+    # one the bare eigsh took 0.70-0.95 s on the same matrices
+    t_bare, _ = _timed(lambda: spla.eigsh(K, 20, M, sigma=SPARSE_SHIFT, which="LM",
+                                          v0=lanczos_start(K.shape[0])))
     queue.put({"refine": refine, "free_dofs": model.free_dofs, "assembly_cold_s": t_cold,
                "assembly_s": t_assembly,
                "modal_20_s": t_modal, "total_s": t_assembly + t_modal, "bare_eigsh_s": t_bare,

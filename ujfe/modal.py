@@ -33,6 +33,12 @@ def spectral_shift(K, M) -> float:
     return -float(np.sqrt(np.max(diagonal(K) / diagonal(M))))
 
 
+def lanczos_start(n: int) -> np.ndarray:
+    """The sparse solver's fixed Lanczos start vector (n,): repeated runs are bit-identical
+    (the baseline compares at 1e-9)."""
+    return np.random.default_rng(0).standard_normal(n)
+
+
 def eigen_solve(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
                 method: str = "auto") -> tuple[np.ndarray, np.ndarray]:
     """Lowest ``n_modes`` (all when None) eigenpairs, ascending: ω² [rad²/s²] and
@@ -43,21 +49,23 @@ def eigen_solve(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
         method = "dense" if n <= DENSE_LIMIT or k >= n - 1 else "sparse"
     if method == "dense":
         # all modes then slice: the subset driver (gvx) is many times slower on this pencil
-        Kd, Md = K.toarray(), M.toarray()
-        sigma = spectral_shift(Kd, Md)
-        # finite by construction (validated parameters), so LAPACK's input scan is skipped
-        nu, vectors = sla.eigh(Md, Kd - sigma * Md, check_finite=False)
-        # eigh makes vᵀ(K − σM)v = 1, so vᵀMv = ν: M-normalise in place, without another
-        # product or array (a new 220² result cost 0.4 ms, more than the division itself)
+        sigma = spectral_shift(K, M)
+        Md = M.toarray()
+        pencil = K.toarray()
+        pencil -= sigma * Md
+        # LAPACK gets Fortran-ordered arrays it may overwrite, so it copies neither: 0.36 ms
+        # of eigh's 4.3 ms at case1's 220 coordinates (bench/modal_bench.py). The transposes
+        # of the (C-ordered) arrays with lower=False read the triangle the default call reads.
+        nu, vectors = sla.eigh(Md.T, pencil.T, lower=False, overwrite_a=True,
+                               overwrite_b=True, check_finite=False)
         vectors /= np.sqrt(nu)
         order = slice(n - 1, n - k - 1 if n > k else None, -1)     # largest ν = lowest ω²
         return sigma + 1.0 / nu[order], vectors[:, order]
     if method == "sparse":
         sigma = SPARSE_SHIFT
-        # eigsh in shift-invert mode returns ω² directly, nearest σ first; a fixed start
-        # vector makes repeated runs bit-identical (the baseline compares at 1e-9)
-        start = np.random.default_rng(0).standard_normal(n)
-        omega2, vectors = spla.eigsh(K.tocsc(), k, M.tocsc(), sigma=sigma, which="LM", v0=start)
+        # eigsh in shift-invert mode returns ω² directly, nearest σ first
+        omega2, vectors = spla.eigsh(K.tocsc(), k, M.tocsc(), sigma=sigma, which="LM",
+                                     v0=lanczos_start(n))
         nu = 1.0 / (omega2 - sigma)
     else:
         raise ValueError(f"method: one of auto, dense, sparse, got {method!r}")
