@@ -51,6 +51,17 @@ def assemble(matrices: np.ndarray, dofs: np.ndarray, n_dofs: int,
     return sp.coo_matrix((values, (rows, cols)), shape=(n_dofs, n_dofs)).tocsr()
 
 
+def csr_from_entries(rows: np.ndarray, cols: np.ndarray, values: np.ndarray,
+                     shape: tuple[int, int]) -> sp.csr_matrix:
+    """CSR matrix of entries at distinct positions (nothing to sum), built directly in
+    canonical order: rows, then columns within a row, ascending. For the constraint
+    transformation and graphs: scipy's COO → CSR cost 2.6× as much at case1's size."""
+    order = np.lexsort((cols, rows))
+    indptr = np.zeros(shape[0] + 1, dtype=np.int32)
+    np.cumsum(np.bincount(rows, minlength=shape[0]), out=indptr[1:])
+    return sp.csr_matrix((values[order], cols[order].astype(np.int32), indptr), shape=shape)
+
+
 def element_matrices(mesh: Mesh, beam: str) -> tuple[np.ndarray, np.ndarray]:
     """Global-frame stiffness and mass of every element, each (n_el, 12, 12)."""
     p = mesh.props

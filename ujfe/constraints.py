@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from ujfe.assembly import node_dofs
+from ujfe.assembly import csr_from_entries, node_dofs
 from ujfe.geometry import Mesh
 
 FIXED_BY_SUPPORT = {"clamped": np.arange(6), "pinned": np.arange(3), "elastic": np.arange(0)}
@@ -49,8 +49,8 @@ def constraint_transformation(n_nodes: int, pin_joints, fixed: np.ndarray) -> sp
     cols = np.concatenate([np.arange(len(independent)), yoke_cols, np.repeat(beta, 3)])
     vals = np.concatenate([np.ones(len(independent)), np.ones(len(pin_dofs)), axes.ravel()])
     keep = (cols >= 0) & (vals != 0.0)     # a fixed yoke DOF contributes nothing
-    return sp.coo_matrix((vals[keep], (rows[keep], cols[keep])),
-                         shape=(n_dofs, len(independent) + len(pin_joints))).tocsr()
+    return csr_from_entries(rows[keep], cols[keep], vals[keep],
+                            (n_dofs, len(independent) + len(pin_joints)))
 
 
 def reduce(matrix: sp.spmatrix, T: sp.csr_matrix,

@@ -17,9 +17,9 @@ no frequency threshold has to separate round-off from a slow physical mode.
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
+from ujfe.assembly import csr_from_entries
 from ujfe.constraints import FIXED_BY_SUPPORT
 from ujfe.geometry import Mesh
 
@@ -28,11 +28,9 @@ def rigid_bodies(mesh: Mesh) -> np.ndarray:
     """Body index of every node: the connected components of the element graph."""
     n = len(mesh.nodes)
     first, second = mesh.elements.T
-    # the graph (an edge per element, from its first node) built as CSR directly: csgraph
-    # takes it as it is, where a COO graph cost 40 µs more to convert (case1, measured)
-    indptr = np.concatenate([[0], np.cumsum(np.bincount(first, minlength=n))])
-    graph = sp.csr_matrix((np.ones(len(first)), second[np.argsort(first, kind="stable")],
-                           indptr), shape=(n, n))
+    # an edge per element, as CSR directly: csgraph takes it as it is (a COO graph cost
+    # 40 µs more to convert at case1's size)
+    graph = csr_from_entries(first, second, np.ones(len(first)), (n, n))
     return connected_components(graph, directed=False)[1]
 
 
