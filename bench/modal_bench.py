@@ -5,10 +5,11 @@
     file read beforehand),
     beside a bare ``scipy.linalg.eigh`` of the same run's final matrices (median of repeats);
 (b) refined case1 models up to >= 100,000 free DOF: assembly (mesh + element matrices +
-    COO->CSR + constraint transformation + reduction + zero-mode count; the second one in
-    the process, the first reported as cold), the 20 lowest modes through
-    ``Model.modal``, and a bare ``scipy.sparse.linalg.eigsh`` (shift-invert, same shift) on the
-    same matrices; each size in a fresh process so its peak RSS is its own.
+    COO->CSR + constraint transformation + reduction + zero-mode count; the first one in the
+    process reported as cold), the 20 lowest modes through ``Model.modal``, and a bare
+    ``scipy.sparse.linalg.eigsh`` (shift-invert, same shift, same start vector) on the same
+    matrices, each the median of three; each size in a fresh process so its peak RSS is its
+    own.
 
 Run: ``python bench/modal_bench.py [--max-refine 440]`` (one BLAS thread unless
 OPENBLAS_NUM_THREADS says otherwise, as ``python -m crosscheck``; with two, the small dense
@@ -67,19 +68,27 @@ def seed_size(repeats: int = 30) -> dict:
             "bare_eigh_no_copies_s": eigh_owned, "ratio_to_no_copies": total / eigh_owned}
 
 
-def _refined(refine: int, queue) -> None:
+def _refined(refine: int, queue, repeats: int = 3) -> None:
     # the first assembly in a fresh process also pays for first-touch page faults and lazy
-    # imports; it is reported as assembly_cold_s, the timed one is the second
-    # the cold model is dropped at once: kept alive, it made the timed assembly fault in
-    # fresh pages for everything (0.36 s instead of 0.15 s at 100,312 DOF)
+    # imports: reported as assembly_cold_s and dropped at once (kept alive, it made the next
+    # assembly fault in fresh pages for everything: 0.36 s instead of 0.16 s at 100,312 DOF)
     t_cold = _timed(lambda: _assembled(refine))[0]
-    t_assembly, model = _timed(lambda: _assembled(refine))
-    t_modal, result = _timed(lambda: model.modal(20))
+    # medians of `repeats` (one sample of each moved the 100k ratio between 1.11 and 1.30)
+    assemblies = []
+    for _ in range(repeats):
+        model = None                   # the previous one freed before the next is built
+        t, model = _timed(lambda: _assembled(refine))
+        assemblies.append(t)
     K, M = model.K_reduced.tocsc(), model.M_reduced.tocsc()
-    # the solver's start vector, so that both run the same Lanczos iterations: with a random
-    # one the bare eigsh took 0.70-0.95 s on the same matrices
-    t_bare, _ = _timed(lambda: spla.eigsh(K, 20, M, sigma=SPARSE_SHIFT, which="LM",
-                                          v0=lanczos_start(K.shape[0])))
+    modal_runs, bare = [], []
+    for _ in range(repeats):           # alternated, so that neither always runs first
+        t, result = _timed(lambda: model.modal(20))
+        modal_runs.append(t)
+        # the solver's start vector, so that both run the same Lanczos iterations: with a
+        # random one the bare eigsh took 0.70-0.95 s on the same matrices
+        bare.append(_timed(lambda: spla.eigsh(K, 20, M, sigma=SPARSE_SHIFT, which="LM",
+                                              v0=lanczos_start(K.shape[0])))[0])
+    t_assembly, t_modal, t_bare = (statistics.median(t) for t in (assemblies, modal_runs, bare))
     queue.put({"refine": refine, "free_dofs": model.free_dofs, "assembly_cold_s": t_cold,
                "assembly_s": t_assembly,
                "modal_20_s": t_modal, "total_s": t_assembly + t_modal, "bare_eigsh_s": t_bare,

@@ -137,6 +137,9 @@ def test_dense_and_sparse_solvers_agree():
     M = model.M_reduced
     projection = dense[1].T @ (M @ sparse[1][:, 4:20])
     np.testing.assert_allclose(np.sum(projection**2, axis=0), 1.0, atol=1e-7)
+    # the contract eigen_solve passes on from eigsh as it is: ascending, M-orthonormal
+    assert np.all(np.diff(sparse[0]) >= 0)
+    np.testing.assert_allclose(sparse[1].T @ (M @ sparse[1]), np.eye(24), atol=1e-12)
 
 
 def test_timoshenko_is_softer_than_euler_bernoulli():

@@ -45,8 +45,11 @@ def assemble(matrices: np.ndarray, dofs: np.ndarray, n_dofs: int,
     """
     rows, cols = scatter_indices(dofs) if indices is None else indices
     values = matrices.ravel()
-    if diagonal is not None:
-        rows, cols = np.concatenate([rows, diagonal[0]]), np.concatenate([cols, diagonal[0]])
+    # no springs, no concatenation: copying every entry (and the indices to int64) for an
+    # empty spring list made K's assembly take 41 ms against M's 22 at 100,312 DOF
+    if diagonal is not None and len(diagonal[0]):
+        spring_dofs = diagonal[0].astype(rows.dtype)
+        rows, cols = np.concatenate([rows, spring_dofs]), np.concatenate([cols, spring_dofs])
         values = np.concatenate([values, diagonal[1]])
     return sp.coo_matrix((values, (rows, cols)), shape=(n_dofs, n_dofs)).tocsr()
 
