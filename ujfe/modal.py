@@ -53,11 +53,15 @@ def eigen_solve(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
         Md = M.toarray()
         pencil = K.toarray()
         pencil -= sigma * Md
-        # LAPACK gets Fortran-ordered arrays it may overwrite, so it copies neither: 0.36 ms
-        # of eigh's 4.3 ms at case1's 220 coordinates (bench/modal_bench.py). The transposes
-        # of the (C-ordered) arrays with lower=False read the triangle the default call reads.
+        # LAPACK gets Fortran-ordered arrays it may overwrite, so it copies neither: 4.2 ms
+        # against 4.4 ms for the default call at case1's 220 coordinates (bench/modal_bench.py).
+        # The transposes of the (C-ordered) arrays with lower=False read the triangle the
+        # default call reads. Finite by construction (validated parameters), so LAPACK's
+        # input scan is skipped.
         nu, vectors = sla.eigh(Md.T, pencil.T, lower=False, overwrite_a=True,
                                overwrite_b=True, check_finite=False)
+        # eigh makes vᵀ(K − σM)v = 1, so vᵀMv = ν: M-normalise in place, without another
+        # product or array (a new 220² result cost 0.4 ms, more than the division itself)
         vectors /= np.sqrt(nu)
         order = slice(n - 1, n - k - 1 if n > k else None, -1)     # largest ν = lowest ω²
         return sigma + 1.0 / nu[order], vectors[:, order]
