@@ -21,6 +21,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from ujfe.assembly import scatter_indices
 from ujfe.errors import InputError
 from ujfe.modal import eigen_solve
 from ujfe.validation import integer
@@ -404,9 +405,7 @@ def craig_bampton(M, K, boundary, n_modes: int) -> CraigBampton:
 
 def _scatter(n: int, idx: np.ndarray, block: np.ndarray) -> sp.csc_matrix:
     """n×n sparse matrix holding ``block`` at rows and columns ``idx``."""
-    rows = np.repeat(idx, len(idx))
-    cols = np.tile(idx, len(idx))
-    return sp.csc_matrix((block.ravel(), (rows, cols)), shape=(n, n))
+    return sp.csc_matrix((block.ravel(), scatter_indices(np.asarray(idx)[None])), shape=(n, n))
 
 
 def frf_coupled(M_s, K_s, C_s, boundary, D: np.ndarray, response, excitation,
