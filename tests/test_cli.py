@@ -115,6 +115,22 @@ def test_malformed_toml_and_missing_files(cli, tmp_path):
                               "seed2, seed3, seed4, got 'case9'\n")
 
 
+def test_builtin_cases_folder_in_a_source_tree_a_regular_install_and_missing(
+        cli, tmp_path, monkeypatch):
+    import sysconfig
+
+    import ujfe.cases
+    assert ujfe.cases.CASES_DIR.parent.joinpath("pyproject.toml").is_file()   # source tree
+    # installed: ujfe in site-packages, the cases where pyproject.toml's data-files put them
+    monkeypatch.setattr(ujfe.cases, "__file__", str(tmp_path / "site" / "ujfe" / "cases.py"))
+    monkeypatch.setattr(sysconfig, "get_path", lambda name: str(tmp_path / "prefix"))
+    assert ujfe.cases._cases_dir() == tmp_path / "prefix" / "share" / "ujfe" / "cases"
+    monkeypatch.setattr(ujfe.cases, "CASES_DIR", tmp_path / "absent")
+    assert cli("modal", "case1") == (2, "", f"case: built-in cases need their folder, "
+                                            f"{tmp_path / 'absent'} is missing (reinstall "
+                                            f"ujfe), got 'case1'\n")
+
+
 @pytest.mark.parametrize("argv, message", [
     (["modal", "case1", "--modes", "0"], "modes: an integer >= 1, got 0"),
     (["modal", "case1", "--alpha", "-5"], "joint.alpha_deg: a finite number in [0, 90) [deg], got -5.0"),

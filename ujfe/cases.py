@@ -11,6 +11,7 @@ and yoke offset 1.0 m).
 """
 from __future__ import annotations
 
+import sysconfig
 import tomllib
 from dataclasses import replace
 from pathlib import Path
@@ -21,7 +22,18 @@ from ujfe.sections import Material
 from ujfe.validation import (BORE_FIELDS, GEOMETRY_FIELDS, MATERIAL_FIELDS, MESH_FIELDS,
                              number)
 
-CASES_DIR = Path(__file__).resolve().parent.parent / "cases"
+
+def _cases_dir() -> Path:
+    """The folder of the built-in case files: ``cases/`` of the source tree when ujfe runs
+    from one (editable install), else the copy a regular install puts under the data
+    prefix, ``share/ujfe/cases`` (pyproject.toml's data-files)."""
+    source = Path(__file__).resolve().parent.parent
+    if (source / "pyproject.toml").is_file() and (source / "cases").is_dir():
+        return source / "cases"
+    return Path(sysconfig.get_path("data")) / "share" / "ujfe" / "cases"
+
+
+CASES_DIR = _cases_dir()
 SECTIONS = {
     "geometry": GEOMETRY_FIELDS + tuple(BORE_FIELDS),
     "mesh": tuple(MESH_FIELDS),
@@ -85,8 +97,8 @@ def read_case(case: str | Path) -> JointParameters:
     path = Path(case)
     if path.suffix != ".toml" and len(path.parts) == 1:
         if not CASES_DIR.is_dir():
-            raise InputError(f"case: built-in cases need the source tree's cases/ folder "
-                             f"(install with pip install -e .), got {str(case)!r}")
+            raise InputError(f"case: built-in cases need their folder, {CASES_DIR} is "
+                             f"missing (reinstall ujfe), got {str(case)!r}")
         if str(case) not in builtin_cases():
             raise InputError(f"case: a TOML file or one of {', '.join(builtin_cases())}, "
                              f"got {str(case)!r}")
