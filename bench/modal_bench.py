@@ -3,7 +3,9 @@
 (a) the seed-size model (case1 at the study's 5/5/5/4 mesh, 220 free DOF): mesh, assemble,
     constrain, count the zero modes and solve all modes (``Model(params).modal()``, the case
     file read beforehand),
-    beside a bare ``scipy.linalg.eigh`` of the same run's final matrices (median of repeats);
+    beside a bare ``scipy.linalg.eigh`` of the same run's final matrices and the same eigh
+    called as the dense solver calls it, on Fortran-ordered arrays it may overwrite
+    (``bare_eigh_no_copies_s``); medians of repeats;
 (b) refined case1 models up to >= 100,000 free DOF: assembly (mesh + element matrices +
     COO->CSR + constraint transformation + reduction + zero-mode count; the first one in the
     process reported as cold), the 20 lowest modes through ``Model.modal``, and a bare
