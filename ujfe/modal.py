@@ -27,10 +27,9 @@ DENSE_LIMIT = 500
 SPARSE_SHIFT = -(2.0 * np.pi * 10.0) ** 2
 
 
-def spectral_shift(K, M) -> float:
-    """σ [rad²/s²] of the module docstring: −√(max_i K_ii / M_ii) (sparse or dense K, M)."""
-    diagonal = (lambda A: A.diagonal()) if sp.issparse(K) else np.diag
-    return -float(np.sqrt(np.max(diagonal(K) / diagonal(M))))
+def spectral_shift(K: sp.spmatrix, M: sp.spmatrix) -> float:
+    """σ [rad²/s²] of the module docstring: −√(max_i K_ii / M_ii)."""
+    return -float(np.sqrt(np.max(K.diagonal() / M.diagonal())))
 
 
 def lanczos_start(n: int) -> np.ndarray:
