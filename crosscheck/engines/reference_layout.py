@@ -280,6 +280,28 @@ def derive(mesh, params) -> BeamLayout:
                       np.arange(len(nodes)))
 
 
+def rigid_body_inertia(layout: BeamLayout) -> tuple[float, np.ndarray]:
+    """(mass [kg], inertia tensor about the global origin [kg m²]) of the layout's elements
+    taken as rigid straight prisms: each of length L, area A, second moments Iy, Iz and density
+    ρ about its own centroid, in its local frame, diag(ρ L (Iy + Iz), ρ (A L³/12 + Iy L),
+    ρ (A L³/12 + Iz L)), turned to global axes and moved to the origin (parallel axes). The
+    beam elements reproduce a rigid motion exactly, so a model's kinetic energy of a rigid
+    rotation ω is ½ ωᵀ J ω with this J (translation: ½ m v²)."""
+    a, b = layout.nodes[layout.elements[:, 0]], layout.nodes[layout.elements[:, 1]]
+    length = np.linalg.norm(b - a, axis=1)
+    s = layout.sections
+    mass = s["rho"] * s["A"] * length
+    own = np.zeros((len(length), 3, 3))
+    own[:, 0, 0] = s["rho"] * length * (s["Iy"] + s["Iz"])
+    own[:, 1, 1] = s["rho"] * (s["A"] * length**3 / 12.0 + s["Iy"] * length)
+    own[:, 2, 2] = s["rho"] * (s["A"] * length**3 / 12.0 + s["Iz"] * length)
+    turned = np.swapaxes(layout.frames, 1, 2) @ own @ layout.frames      # Fᵀ J F, F rows x, y, z
+    c = 0.5 * (a + b)
+    shifted = mass[:, None, None] * (np.einsum("ei,ei->e", c, c)[:, None, None] * np.eye(3)
+                                     - c[:, :, None] * c[:, None, :])
+    return float(mass.sum()), (turned + shifted).sum(axis=0)
+
+
 def sublayout(layout: BeamLayout, parts) -> BeamLayout:
     """The elements of ``parts`` with the pins and bearings whose nodes all remain, nodes
     renumbered from 0 (``node_of`` maps back); e.g. ``['input_shaft']``, the clamped shaft."""

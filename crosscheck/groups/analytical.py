@@ -2,8 +2,10 @@
 
 Closed forms from ``ujfe.analysis.references`` (Euler–Bernoulli roots, bars, the Timoshenko pinned
 beam) on straight beams built from ujfe's own element, assembly and constraint functions;
-contracts of the joint (220 free DOF, the zero-mode counts, the rigid-body mass, invariance
-under a rigid motion and a change of units, dense against sparse solver).
+contracts of the joint (220 free DOF, the zero-mode counts, invariance under a rigid motion
+and a change of units, dense against sparse solver); the free joint's rigid-body mass and
+inertia tensor against rigid prisms of the reference side's own layout
+(``crosscheck.engines.reference_layout``).
 """
 from __future__ import annotations
 
@@ -17,6 +19,7 @@ import ujfe
 from crosscheck.core.group import GroupOptions, GroupResult
 from crosscheck.core.records import gate
 from crosscheck.core.registry import Group
+from crosscheck.engines.reference_layout import derive, rigid_body_inertia
 from ujfe.analysis.modal import eigen_solve
 from ujfe.analysis.references import (
     CANTILEVER_BETA_L,
@@ -39,6 +42,11 @@ E, NU, RHO, LENGTH = 2.0e11, 0.3, 7850.0, 1.0
 G = E / (2 * (1 + NU))
 SHAFT = solid_circle(0.010, NU)
 THICK = solid_circle(0.100, NU)            # L/d = 5 at 0.5 m: shear and rotary inertia matter
+#: (id label, case, parameter changes): rect-yoke has Iy ≠ Iz in its yokes' rotary inertia, and
+#: inclined its inertia tensor has products that the element frames must turn right
+RIGID_BODY_CASES = (("case1", "case1", {}),
+                    ("rect-yoke.alpha20.psi30", "rect-yoke", {"alpha_deg": 20.0, "psi_deg": 30.0}))
+RIGID_BODY_TOLERANCE = 1e-9                # round-off: measured ≤ 4.7e-14 (both configurations)
 CHECKS = [
     ("analytical.cantilever.bending.modeN", "clamped–free shaft, Euler–Bernoulli roots βL, modes 1–4"),
     ("analytical.free_free.bending.modeN", "free–free shaft, Euler–Bernoulli roots, modes 1–4"),
@@ -47,7 +55,9 @@ CHECKS = [
     ("analytical.convergence_order", "observed order of the cubic element (≈ 4)"),
     ("analytical.case1.free_dofs", "220 free DOF at the study's discretisation"),
     ("analytical.caseN.zero_modes.*", "2 clamped, 6 + 2 free–free, 0 both ends clamped"),
-    ("analytical.rigid_mass.*", "rigid-body modes carry Σ ρAL"),
+    ("analytical.CASE.rigid_mass.* / rigid_inertia.*", "the free–free joint's zero modes carry "
+     "the mass and inertia tensor of the reference layout's prisms (case1; rect-yoke inclined), "
+     "1e-9"),
     ("analytical.invariance.*", "rigid motion, unit system, dense vs sparse"),
 ]
 
@@ -117,6 +127,52 @@ def _moved_frequencies(mesh, rotation: np.ndarray, shift: np.ndarray, n: int) ->
     return _hz(eigen_solve(reduce(K, T), reduce(M, T), n)[0])
 
 
+def rigid_body_rows(label: str, case: str, changes: dict, result: GroupResult) -> None:
+    """The free–free joint's rigid-body mass and inertia tensor, ujfe's reduced M against the
+    prisms of the reference layout (``reference_layout.derive``: sections by sectionproperties,
+    frames from the geometry; ``rigid_body_inertia``). A consistent beam mass matrix holds a
+    rigid motion exactly, so they agree to round-off; a wrong translational, rotary or torsional
+    mass term in the element does not (rotary-inertia terms weigh ~1e-2 of J_xx)."""
+    free = ujfe.load_case(case, input_end="free", output_end="free", **changes)
+    mesh = free.mesh
+    mass, inertia = rigid_body_inertia(derive(mesh, free.params))
+    n_zero = free.zero_mode_count
+    modes = free.modal(n_zero)
+    T = free.T.toarray()
+    rigid = []
+    for kind in ("translation", "rotation"):
+        for axis in range(3):
+            w = np.eye(3)[axis]
+            u = np.zeros((len(mesh.nodes), 6))
+            if kind == "translation":
+                u[:, :3] = w
+            else:
+                u[:, :3], u[:, 3:] = np.cross(w, mesh.nodes), w
+            rigid.append(sla.lstsq(T, u.ravel())[0])
+    # projected on the zero modes: the rigid motions must lie in their span as well
+    P = modes.vectors.T @ (free.M_reduced @ np.array(rigid).T)
+    energy = P.T @ P
+    detail = (f"{label} free–free, rigid motions projected on its {n_zero} zero modes; reference "
+              f"from the reference layout (sections by sectionproperties, frames from the "
+              f"geometry); tolerance: round-off")
+    for axis, name in enumerate("xyz"):
+        result.checks.append(gate(
+            f"{NAME}.{label}.rigid_mass.{name}", NAME, "rigid-body mass [kg]",
+            "Σ ρAL of the reference layout", float(energy[axis, axis]), mass,
+            RIGID_BODY_TOLERANCE, detail=detail))
+    J = energy[3:, 3:]
+    scale = np.sqrt(np.outer(np.diag(inertia), np.diag(inertia)))
+    for i, j in ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)):
+        pair = "xyz"[i] + "xyz"[j]
+        error = abs(J[i, j] - inertia[i, j]) / scale[i, j]
+        result.checks.append(gate(
+            f"{NAME}.{label}.rigid_inertia.{pair}", NAME,
+            f"rigid-body inertia J_{pair} about the origin [kg m²]",
+            "rigid prisms of the reference layout", float(J[i, j]), float(inertia[i, j]),
+            RIGID_BODY_TOLERANCE, "abs", detail + f"; error relative to √(J_ii J_jj) = "
+            f"{scale[i, j]:.4g} kg m²", error=float(error)))
+
+
 def joint_rows(result: GroupResult) -> None:
     """Contracts of the assembled joint."""
     add = result.checks.append
@@ -133,17 +189,8 @@ def joint_rows(result: GroupResult) -> None:
                      "rigid-body kinematics", model.zero_mode_count, expected, 0, "abs",
                      f"|ω²| of the zero modes / first elastic ω² = {gap:.1e}"))
 
-    free = ujfe.load_case("case1", input_end="free")
-    mesh = free.mesh
-    total = float(np.sum(mesh.props.rho * mesh.props.A * mesh.lengths))
-    modes = free.modal(8)
-    for axis, name in enumerate("xyz"):
-        u = np.zeros((len(mesh.nodes), 6))
-        u[:, axis] = 1.0
-        q = sla.lstsq(free.T.toarray(), u.ravel())[0]
-        p = modes.vectors.T @ (free.M_reduced @ q)
-        add(gate(f"{NAME}.rigid_mass.{name}", NAME, "rigid-body mass [kg]", "Σ ρAL",
-                 float(p @ p), total, 1e-9, detail="translation projected on the 8 zero modes"))
+    for label, case, changes in RIGID_BODY_CASES:
+        rigid_body_rows(label, case, changes, result)
 
     base = case1.modal(30).elastic_frequencies_hz
     rotation = sla.expm(np.cross(np.eye(3), np.array([0.3, -1.1, 0.7])))
