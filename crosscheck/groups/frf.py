@@ -2,14 +2,15 @@
 
 Gates (REFERENCE.md §4 rows):
 
-* modal superposition against the direct sparse solve, every mode kept, same (Rayleigh)
+* modal superposition (ujfe's ``frf_modal``, ζ_r of the Rayleigh damping; the zero modes'
+  a-term added here) against the direct sparse solve, every mode kept, same (Rayleigh)
   damping: within ``MODAL_VS_DIRECT`` relative;
 * the two shafts coupled through the joint's exact dynamic stiffness D(ω) (in extended
   precision) reproduce the full model's FRFs within ``COUPLED_SAFETY`` times that full
   model's own rounding error, measured per row;
 * damped modes with Rayleigh damping from exudyn's linearised system against
-  ``state_space_modes`` and the Rayleigh formula, and ζ from exudyn free-decay integrations
-  (``damped_mode_rows``, ``decay_rows``);
+  ``state_space_modes``, the Rayleigh formula and the fit's target ζ, and ζ from exudyn
+  free-decay integrations (``damped_mode_rows``, ``decay_rows``);
 * the shafts plus the Craig–Bampton superelement reproduce the full model's frequencies below
   200 Hz within 0.1 % with the smallest N of fixed-interface modes that achieves it (the true
   minimum: bisection over every N, confirmed at N and N − 1; reported);
@@ -84,6 +85,8 @@ CHECKS = [
     ("frf.CONFIG.damped.modeNN.hz|zeta", "damped frequency and ζ, Rayleigh 2 %: exudyn's "
                                          "linearised system (extrapolated) vs state_space_modes"),
     ("frf.CONFIG.damped.modeNN.model", "exudyn's ζ vs a/2ω + bω/2 at its own ω, same mesh"),
+    ("frf.CONFIG.damped.modeNN.target", "exudyn's ζ at the two fitted modes vs the Rayleigh "
+                                        "fit's target 2 %"),
     ("frf.CONFIG.damped_peak.D.modeNN.hz|height", "drive-point receptance peaks with Rayleigh "
                                                  "damping: exudyn (extrapolated) vs ujfe"),
     ("frf.CONFIG.decay.modeNN.model|ujfe", "ζ from an exudyn free-decay integration vs the "
@@ -126,7 +129,7 @@ def modal_vs_direct(case: str, result: GroupResult) -> dict:
     # mass-proportional term has no ratio: their term stays −φφ/Ω² with a·iΩ added below)
     zeta = np.divide(a, 2 * omega, out=np.zeros_like(omega), where=omega > 0) + b * omega / 2
     dofs = driving_node_coordinates(model)
-    H_modal = _modal_with_rigid_damping(omega, modes.vectors, dofs, zeta, a, freqs)
+    H_modal = modal_with_rigid_damping(omega, modes.vectors, dofs, zeta, a, freqs)
     C = damping.rayleigh_damping(model.M_reduced, model.K_reduced, a, b)
     H_direct = frf.frf_direct(model.M_reduced, model.K_reduced, C, dofs, dofs, freqs)
     errors = norm_error(H_modal, H_direct)
@@ -153,12 +156,14 @@ def drive_point_rows(name: str, reference: str, errors: np.ndarray, tolerance,
             for i, d in enumerate("xyz")]
 
 
-def _modal_with_rigid_damping(omega, vectors, dofs, zeta, a, freqs) -> np.ndarray:
-    """Modal sum with Rayleigh damping, the zero modes getting their −Ω² + i a Ω term."""
+def modal_with_rigid_damping(omega, vectors, dofs, zeta, a, freqs) -> np.ndarray:
+    """Modal sum with Rayleigh damping: the elastic modes by ujfe's ``frf_modal`` (ζ_r given),
+    the zero modes here with their −Ω² + i a Ω term (``frf_modal`` leaves them undamped)."""
+    elastic = omega > 0
+    H = frf.frf_modal(omega[elastic], vectors[:, elastic], dofs, dofs, freqs, zeta[elastic])
     W = 2 * np.pi * freqs[:, None]
-    den = omega**2 - W**2 + 2j * zeta * omega * W + 1j * a * W * (omega == 0)
-    phi = vectors[dofs]
-    return np.einsum("ir,jr,fr->fij", phi, phi, 1.0 / den)
+    phi = vectors[dofs][:, ~elastic]
+    return H + np.einsum("ir,jr,fr->fij", phi, phi, 1.0 / (-W**2 + 1j * a * W))
 
 
 def coupled_through_dynamic_stiffness(case: str, base: dict, result: GroupResult) -> None:
@@ -486,7 +491,10 @@ def damped_mode_rows(label: str, case: str, changes: dict, result: GroupResult) 
       a/(2ω) + bω/2 with exudyn's own ω = |λ| — the damping model alone, no mesh error.
       Tolerance: round-off, ``ROUNDOFF_SAFETY`` · ε · κ(λ) / ζ with κ the eigenvalue's condition
       number (``exudyn_dynamics.eigenvalue_condition``) per row: a relative error ε κ in λ is
-      one of ε κ / ζ in Re λ."""
+      one of ε κ / ζ in Re λ.
+    * ``damped.modeNN.target`` (elastic modes 1 and ``DAMPED_MODES``, where a and b were
+      fitted): exudyn's extrapolated ζ against ``DAMPED_ZETA`` itself, so that a wrong fit
+      (``rayleigh_coefficients``), which both sides would share, shows. Tolerance as ``.zeta``."""
     model = ujfe.load_case(case, refine=DAMPED_UJFE_LEVEL, **changes)
     a, b = damped_rayleigh(model)
     C = damping.rayleigh_damping(model.M_reduced, model.K_reduced, a, b)
@@ -514,6 +522,15 @@ def damped_mode_rows(label: str, case: str, changes: dict, result: GroupResult) 
                               f"frequency tolerance); ujfe on {DAMPED_UJFE_LEVEL}x; levels "
                               + ", ".join(f"{v:.6g}" for v in values) + f"; {setting}")
             result.checks.append(row)
+        if r in (0, DAMPED_MODES - 1):        # where a and b were fitted: ζ is the target
+            result.checks.append(gate(
+                f"{NAME}.{label}.damped.mode{r + 1:02d}.target", NAME, "damping ratio ζ",
+                f"the Rayleigh fit's target ({DAMPED_ZETA:g} at elastic modes 1 and "
+                f"{DAMPED_MODES})", extrapolate(zeta), DAMPED_ZETA, DAMPED_MESH_TOLERANCE,
+                detail=f"exudyn's ζ = −Re λ/|λ| (extrapolated) of its own C = aM + bK with "
+                       f"ujfe's rayleigh_coefficients; tolerance: mesh convergence, "
+                       f"|d ln ζ / d ln ω| ≤ 1 times the frequency tolerance (a and b are "
+                       f"fitted at ujfe's {DAMPED_UJFE_LEVEL}x frequencies); {setting}"))
         result.native[f"{NAME}.{label}.damped.mode{r + 1:02d}.zeta"] = float(ujfe_zeta[r])
         result.native[f"{NAME}.{label}.damped.mode{r + 1:02d}.hz"] = float(ujfe_hz[r])
         lam_f = finest["lam"][r]
