@@ -26,6 +26,7 @@ import pinocchio as pin
 EX, EY, EZ = np.eye(3)
 RESIDUAL = 1e-15          # Newton stops here, or where round-off stops progress
 ACCEPTED = 1e-13
+JERK_STEP = 1e-3          # rad, of the central differences in ``output_jerk``
 
 
 @dataclass(frozen=True)
@@ -126,15 +127,56 @@ class DriveLine:
         sin = 0.5 * np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]]) @ axis
         return float(np.arctan2(sin, 0.5 * (np.trace(R) - 1.0))), float(axis @ omega)
 
-    def sample(self, phi: np.ndarray) -> dict:
+    def output_acceleration(self, q: np.ndarray) -> float:
+        """θ_N'' [1/rad] = d²θ_N/dφ² on the loop at ``q``: the shaft turning at φ' = 1, φ'' = 0.
+
+        The bearing equations twice differentiated, n·(α_k × R_k b_k + ω_k × (ω_k × R_k b_k))
+        = 0, with α_k = J_k q'' + α_k⁰ and α_k⁰ Pinocchio's angular acceleration at q'' = 0
+        (``forwardKinematics`` with q, q', 0), solved for the pin angles' q''; θ_N'' = b_N·α_N."""
+        _, C = self._closure(q)
+        qdot = np.concatenate([[1.0], -np.linalg.solve(C[:, 1:], C[:, 0])])
+        pin.forwardKinematics(self.model, self.data, q, qdot, np.zeros(self.model.nv))
+        rhs, drift, jac = [], [], []
+        for joint, axis, (y, z) in zip(self.shaft_joints, self.line.axes[1:], self.normals):
+            R = self.data.oMi[joint].rotation
+            turned = R @ axis
+            J = pin.getJointJacobian(self.model, self.data, joint,
+                                     pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[3:]
+            omega, alpha0 = J @ qdot, R @ self.data.a[joint].angular
+            drift.append(alpha0)
+            jac.append(J)
+            for n in (y, z):
+                rhs.append(-np.cross(turned, n) @ alpha0 - n @ np.cross(omega, np.cross(omega, turned)))
+        qddot = np.concatenate([[0.0], np.linalg.solve(C[:, 1:], np.array(rhs))])
+        return float(self.line.axes[-1] @ (jac[-1] @ qddot + drift[-1]))
+
+    def output_jerk(self, phi: float, q: np.ndarray) -> float:
+        """d³θ_N/dφ³ [1/rad²] at input angle φ [rad]: central differences of
+        ``output_acceleration`` with steps ``JERK_STEP`` and twice it, Richardson-combined
+        (error O(h⁴) ≈ 1e-13, round-off ε θ_N″/h ≈ 1e-14), the loop closed at each point
+        from ``q``, the loop at φ."""
+        def acc(offset: float) -> float:
+            return self.output_acceleration(self.close(phi + offset, q)[0])
+        h = JERK_STEP
+        d1, d2 = ((acc(k * h) - acc(-k * h)) / (2.0 * k * h) for k in (1, 2))
+        return (4.0 * d1 - d2) / 3.0
+
+    def sample(self, phi: np.ndarray, derivatives: bool = False) -> dict:
         """θ_N(φ) − θ_N(0) [rad, continuous], θ_N'/φ' and the largest loop residual, along an
-        increasing sweep of φ [rad] starting at 0 (continued from point to point)."""
+        increasing sweep of φ [rad] starting at 0 (continued from point to point); with
+        ``derivatives`` also ``acceleration`` d²θ_N/dφ² and ``jerk`` d³θ_N/dφ³."""
         q = np.zeros(self.model.nq)
-        theta, ratio, worst = [], [], 0.0
+        theta, ratio, acceleration, jerk, worst = [], [], [], [], 0.0
         for value in phi:
             q, residual = self.close(float(value), q)
             angle, r = self.output_angle_and_ratio(q)
             theta.append(angle)
             ratio.append(r)
+            if derivatives:
+                acceleration.append(self.output_acceleration(q))
+                jerk.append(self.output_jerk(float(value), q))
             worst = max(worst, residual)
-        return {"theta": np.unwrap(np.array(theta)), "ratio": np.array(ratio), "residual": worst}
+        out = {"theta": np.unwrap(np.array(theta)), "ratio": np.array(ratio), "residual": worst}
+        if derivatives:
+            out.update(acceleration=np.array(acceleration), jerk=np.array(jerk))
+        return out

@@ -4,6 +4,8 @@
   (``ujfe.joint.kinematics.chain_output_angle`` with ``DriveLineParameters.phases``) against
   the line rebuilt in Pinocchio from the case parameters and closed by its bearings
   (``crosscheck.engines.driveline_pinocchio``), the single joint's tolerances;
+  ``.acceleration`` / ``.jerk``: the turning drive's G′ and G″ (``JointChain.ratio``) against
+  the same loop differentiated twice by Pinocchio and once more by differences;
 - ``driveline.<line>.exudyn.theta`` / ``.speed`` / ``.mean_speed``: the same closed form
   against the rigid line rebuilt in exudyn from the case parameters
   (``crosscheck.engines.driveline_exudyn``: 2N + 1 bodies, pins as revolute joints, bearings
@@ -61,7 +63,11 @@ FREQ_TOL = 1e-3            # rel, as the modal group
 MAC_TOL = 0.99
 UNIT_CIRCLE_TOL = 1e-9     # | |mu| - 1 | of the in-phase Z line's multipliers
 FLEX_LEVELS, GATED = (1, 2, 4), 10   # modes 11-12 (101 Hz) need 8x for exudyn
-SAMPLES, QUICK_SAMPLES = 720, 120
+PIN_ACC_TOL = 1e-12        # abs, round-off of the closed loop (≤ 1.1e-16 measured)
+PIN_JERK_TOL = 1e-10       # abs, Richardson differences, h⁴ and ε/h (≤ 1.7e-13 measured)
+SAMPLES, QUICK_SAMPLES = 720, 120  # G′ and G″ on the quick grid only: 5 loop closures a point
+PINOCCHIO_ROWS = (("theta", "output angle [rad]"), ("speed_ratio", "ratio"),
+                  ("acceleration", "d²θ_N/dφ² [1/rad]"), ("jerk", "d³θ_N/dφ³ [1/rad²]"))
 # exudyn rigid time integration (crosscheck.engines.driveline_exudyn): the single joint's
 # gates and sampling (crosscheck/groups/kinematics.py, FULL and QUICK) at 3000 rpm, over half
 # an input turn (the speed ratio's period, so both its extremes and one whole period of the
@@ -122,11 +128,14 @@ def kinematics_rows(options: GroupOptions, out: GroupResult) -> dict:
             out.checks.append(gate(f"{prefix}.constant_velocity", NAME,
                                    "spread of theta_N'/phi' over a turn [-]", "closed form",
                                    spread, 0.0, CV_TOL, "abs", error=spread))
+        derivative_phi = phi[::len(phi) // QUICK_SAMPLES]
         try:
-            s = _pinocchio_line(p).sample(phi)
+            line = _pinocchio_line(p)
+            s = line.sample(phi, derivatives=len(derivative_phi) == len(phi))
+            d = s if len(derivative_phi) == len(phi) else line.sample(derivative_phi, True)
         except Exception as failure:  # an engine failure is a row, never a crash
             out.checks += [error_row(f"{prefix}.pinocchio.{k}", NAME, q, "pinocchio", reason(failure))
-                           for k, q in (("theta", "output angle [rad]"), ("speed_ratio", "ratio"))]
+                           for k, q in PINOCCHIO_ROWS]
             continue
         d_theta = float(np.max(np.abs(theta - s["theta"])))
         d_ratio = float(np.max(np.abs(ratio / s["ratio"] - 1.0)))
@@ -136,6 +145,17 @@ def kinematics_rows(options: GroupOptions, out: GroupResult) -> dict:
                  "pinocchio", d_theta, 0.0, PIN_THETA_TOL, "abs", detail, error=d_theta),
             gate(f"{prefix}.pinocchio.speed_ratio", NAME, "speed ratio theta_N'/phi' [-]",
                  "pinocchio", d_ratio, 0.0, PIN_RATIO_TOL, "abs", detail, error=d_ratio)]
+        from crosscheck.engines.driveline_pinocchio import JERK_STEP
+        _, G1, G2 = JointChain.of_driveline(p).ratio(derivative_phi)
+        detail = (f"{len(derivative_phi)} points; ujfe.drive.chain.JointChain.ratio (the turning "
+                  f"drive's G′, G″) against Pinocchio's loop at the acceleration level, its "
+                  f"third derivative by Richardson central differences (h = {JERK_STEP:g} rad)")
+        for key, ujfe_value, engine, tolerance, quantity in (
+                ("acceleration", G1, d["acceleration"], PIN_ACC_TOL, PINOCCHIO_ROWS[2][1]),
+                ("jerk", G2, d["jerk"], PIN_JERK_TOL, PINOCCHIO_ROWS[3][1])):
+            worst = float(np.max(np.abs(ujfe_value - engine)))
+            out.checks.append(gate(f"{prefix}.pinocchio.{key}", NAME, quantity, "pinocchio",
+                                   worst, 0.0, tolerance, "abs", detail, error=worst))
         b = [j.bend_deg for j in p.joints]
         table.append({"line": name, "bends_deg": b, "planes_deg": [j.plane_deg for j in p.joints],
                       "phases_deg": [j.phase_deg for j in p.joints],
@@ -335,6 +355,8 @@ GROUP = Group(
     "exudyn, turning-drive stability", run,
     checks=(("driveline.LINE.pinocchio.theta / speed_ratio",
              "chain closed form vs Pinocchio loop closure, 1e-10 rad / 1e-9"),
+            ("driveline.LINE.pinocchio.acceleration / jerk",
+             "the drive's G′, G″ vs Pinocchio's loop acceleration and its derivative, 1e-12 / 1e-10"),
             ("driveline.LINE.constant_velocity", "spread of the speed ratio of CV lines, 1e-12"),
             ("driveline.LINE.exudyn.theta / speed / mean_speed",
              "chain closed form vs exudyn rigid time integration at 3000 rpm (7 lines, half a "
