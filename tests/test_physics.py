@@ -112,3 +112,84 @@ def test_joint_split_is_exact_for_every_support_kind(input_end, output_end):
     for part_sum, full in ((split.K_joint + split.K_shafts, model.K_reduced),
                            (split.M_joint + split.M_shafts, model.M_reduced)):
         assert abs(part_sum - full).max() <= 1e-14 * abs(full).max()
+
+
+def test_modal_omega_is_the_rayleigh_quotient_of_each_shape():
+    """ω_r [rad/s] of ``ModalResult.omega`` against φ_rᵀ K φ_r / φ_rᵀ M φ_r of its own shapes
+    (and f = ω / 2π): a wrong factor in any of ω², ω, f shows."""
+    model = ujfe.load_case("case1")
+    modes = model.modal(12)
+    phi = modes.vectors[:, model.zero_mode_count:]
+    quotient = np.einsum("ir,ir->r", phi, model.K_reduced @ phi) / np.einsum(
+        "ir,ir->r", phi, model.M_reduced @ phi)
+    omega = modes.omega[model.zero_mode_count:]
+    # case1's ill-conditioned matrices leave the quotient 5e-9 off (measured), a factor 2 is not
+    assert np.allclose(omega, np.sqrt(quotient), rtol=1e-6)
+    assert np.allclose(modes.frequencies_hz[model.zero_mode_count:], np.sqrt(quotient) / (2 * np.pi),
+                       rtol=1e-6)
+
+
+def _integrate_drive(drive, state, seconds):
+    from scipy.integrate import solve_ivp
+
+    def rhs(_, y):
+        return [y[2], y[3], *drive.accelerations(*y)]
+    t = np.linspace(0.0, seconds, 400)
+    return solve_ivp(rhs, (0.0, seconds), state, t_eval=t, method="DOP853",
+                     rtol=1e-12, atol=1e-14).y
+
+
+def test_free_drive_conserves_its_energy():
+    """Two free inertias through a shaft and two joints, no damping, no torque (issue 13's
+    layout (b)): T + V = ½ J_d θ̇_d² + ½ J_L (G φ̇)² + ½ k (φ − θ_d)² is constant. A wrong
+    velocity-squared term of the chain (J_L G G′ φ̇²) pumps energy in and out each turn."""
+    from ujfe.drive.chain import JointChain
+    from ujfe.drive.model import Drive
+
+    chain = JointChain((np.radians(30.0), np.radians(20.0)), (0.0, np.radians(40.0)))
+    drive = Drive(load_inertia=2.0, stiffness=5.0e3, chain=chain, driver_inertia=3.0)
+    theta_d, phi, rate_d, rate_phi = _integrate_drive(drive, [0.0, 0.01, 60.0, 55.0], 1.0)
+    G = chain.ratio(phi)[0]
+    energy = (0.5 * 3.0 * rate_d**2 + 0.5 * 2.0 * (G * rate_phi) ** 2
+              + 0.5 * 5.0e3 * (phi - theta_d) ** 2)
+    assert np.ptp(energy) / energy[0] < 1e-9
+
+
+def test_drive_damping_ratio_and_frequency_are_the_damped_oscillators():
+    """β = 0 (G ≡ 1), constant-speed driver: the shaft's twist x = φ − Ωt obeys
+    J x″ + c x′ + k x = 0, x(0) = x₀, x′(0) = 0, whose closed form with ζ = c / 2√(kJ) and
+    ω_n = √(k/J) the simulated twist must follow."""
+    from ujfe.drive.chain import JointChain
+    from ujfe.drive.model import Drive
+
+    J, k, c, x0 = 0.5, 2.0e4, 8.0, 1e-3
+    drive = Drive(load_inertia=J, stiffness=k, chain=JointChain.single(0.0), damping=c)
+    zeta, wn = c / (2.0 * np.sqrt(k * J)), np.sqrt(k / J)
+    assert drive.zeta == pytest.approx(zeta, rel=1e-12)
+    assert drive.omega_n == pytest.approx(wn, rel=1e-12)
+    t = np.linspace(0.0, 0.2, 500)
+    x = drive.simulate(t, speed=30.0, twist=x0)["twist"]
+    wd = wn * np.sqrt(1.0 - zeta**2)
+    exact = x0 * np.exp(-zeta * wn * t) * (np.cos(wd * t) + zeta / np.sqrt(1 - zeta**2) * np.sin(wd * t))
+    assert np.max(np.abs(x - exact)) < 1e-7 * x0
+
+
+def test_every_part_gets_its_own_section_and_material():
+    """A joint whose five parts all differ (shaft diameters and bores, a 10 x 20 mm yoke,
+    materials): ujfe's per-element A, Iy, Iz, E, G, ρ against the reference layout's, derived
+    from the case parameters by sectionproperties (exact for these polygons to round-off), so
+    a part that takes another part's dimension or material shows."""
+    from crosscheck.engines.reference_layout import derive
+    from ujfe.fe.sections import Material
+    from ujfe.joint.parameters import Materials
+
+    steel, aluminium = Material(2.1e11, 7850.0, 0.3), Material(7.0e10, 2700.0, 0.33)
+    p = replace(ujfe.read_case("case1"), input_shaft_diameter=0.024, output_shaft_diameter=0.018,
+                input_shaft_bore=0.012, output_shaft_bore=0.006, yoke_width=0.010,
+                yoke_height=0.020, materials=Materials(input_shaft=aluminium, output_yoke=aluminium,
+                                                       cross_pin=steel))
+    model = ujfe.Model(p)
+    reference = derive(model.mesh, p).sections
+    props = model.mesh.props
+    for key in ("A", "Iy", "Iz", "E", "G", "rho"):
+        assert np.allclose(getattr(props, key), reference[key], rtol=1e-9, atol=0.0), key
