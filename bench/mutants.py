@@ -10,19 +10,20 @@ tracked files (``git ls-files``, no .git) and that copy then runs
    failure is in a physics file exactly when some physics test catches it; for a harness
    mutant the harness's own test files first (``HARNESS_TESTS``). The first failing test id
    is recorded;
-2. the check groups one at a time, ``python -m crosscheck GROUP --quick --workers 1`` (quick
-   sampling, to keep a mutant to a minute or two), in ``GROUPS`` order, stopping at the first
-   group with a caught row. A row *catches* the mutant when it is an independent gate (any
-   group but ``baseline``) that passes on the unmutated tree's quick run (``reference``) and
-   fails or errors on the mutated one. ``study`` has no gates and is not run.
+2. the check groups one at a time, ``python -m crosscheck GROUP --workers 1`` (the sampling
+   ``crosscheck all`` and CI use; ``--quick`` passes ``--quick`` on, a coarser sampling that
+   leaves out most of the term cases and damped configurations), in ``GROUPS`` order, stopping
+   at the first group with a caught row. A row *catches* the mutant when it is an independent
+   gate (any group but ``baseline``) that passes on the unmutated tree's run (``reference``)
+   and fails or errors on the mutated one. ``study`` has no gates and is not run.
 
 *Changes a built-in result*: the native (ujfe-only) quantities of the groups run — the
 baseline comparison's ``regressions.csv`` (every quantity that moved from, or is not in,
-``reports/baseline/native.json``, with its value) — differ from the unmutated quick run's, or
+``reports/baseline/native.json``, with its value) — differ from the unmutated run's, or
 an independent gate caught it (a gate that passed then failed compares a result that moved).
 A mutant stopped early at group G is compared on the groups up to G only.
 
-    OPENBLAS_NUM_THREADS=1 python bench/mutants.py [--jobs 2] [--only NAME …] [--list]
+    OPENBLAS_NUM_THREADS=1 python bench/mutants.py [--jobs 2] [--quick] [--only NAME …] [--list]
 
 writes ``bench/mutants.csv`` and ``bench/mutants.md`` (rewritten after every mutant).
 """
@@ -46,12 +47,12 @@ import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
 PYTHON = sys.executable
-GROUPS = ("analytical", "kinematics", "modal", "drive", "driveline", "frf")
+GROUPS = ("analytical", "kinematics", "modal", "drive", "driveline", "frf", "campaign")
 PHYSICS_TESTS = (
     "test_physics", "test_element", "test_builder", "test_mobility", "test_energy", "test_model",
     "test_inclined", "test_kinematics", "test_dynamics", "test_grid", "test_driveline",
     "test_exudyn_dynamics", "test_driveline_exudyn", "test_sections_engine", "test_drive",
-    "test_drive_engines", "test_exudyn_modal")
+    "test_drive_engines", "test_exudyn_modal", "test_placement")
 HARNESS_TESTS = ("test_gate_tolerances", "test_crosscheck", "test_drive_group", "test_architecture")
 OTHER_TESTS = ("test_properties", "test_vtk", "test_cli", "test_cli_dynamics", "test_plots",
                "test_bad_input")
@@ -195,10 +196,15 @@ MUTANTS = [
     M("frozen-frequency-g", "drive/model", "physics", "ujfe/drive/model.py",
       "1.0 / (np.asarray(g) ** 2 * load_inertia)", "1.0 / (np.asarray(g) * load_inertia)",
       "load inertia seen at the shaft g J_L for g² J_L"),
+    M("floquet-product-rule", "drive/floquet", "physics", "ujfe/drive/floquet.py",
+      "(G1 * G1 + G * G2)", "(G * G2)", "variational coefficient loses the G′² of the product rule"),
+    M("driveline-plane-sign", "joint/driveline", "physics", "ujfe/joint/driveline.py",
+      "phases[-1] + delta - gamma - 0.5 * math.pi", "phases[-1] + delta + gamma - 0.5 * math.pi",
+      "a joint's bend-plane angle read the other way in the chain phases"),
     # --- harness-weakening -------------------------------------------------------------------
-    M("H-modal-tolerance", "crosscheck/groups/modal", "harness", "crosscheck/groups/modal.py",
+    M("H-modal-tolerance", "crosscheck/compare/flexible", "harness", "crosscheck/compare/flexible.py",
       "FREQUENCY_TOLERANCE = 1.0e-3", "FREQUENCY_TOLERANCE = 1.0e-1", "loosened tolerance"),
-    M("H-modal-self", "crosscheck/groups/modal", "harness", "crosscheck/groups/modal.py",
+    M("H-modal-self", "crosscheck/compare/flexible", "harness", "crosscheck/compare/flexible.py",
       "f_u, f_x = extrapolate(tracked.ujfe[k]), extrapolate(tracked.exudyn[k])",
       "f_u, f_x = extrapolate(tracked.ujfe[k]), extrapolate(tracked.ujfe[k])",
       "the frequency gate compares ujfe with itself"),
@@ -285,11 +291,11 @@ def run_tests(tree: Path, kind: str) -> tuple[str | None, bool, float]:
     return failed, physics, time.perf_counter() - start
 
 
-def run_group(tree: Path, group: str, out: Path) -> tuple[dict | None, str]:
-    """(summary.json, '') or (None, reason) for one quick group run."""
+def run_group(tree: Path, group: str, out: Path, quick: bool) -> tuple[dict | None, str]:
+    """(summary.json, '') or (None, reason) for one group run."""
     try:
-        done = subprocess.run([PYTHON, "-m", "crosscheck", group, "--quick", "--workers", "1",
-                               "--out", str(out)], cwd=tree, env=environment(),
+        done = subprocess.run([PYTHON, "-m", "crosscheck", group, *(["--quick"] if quick else []),
+                               "--workers", "1", "--out", str(out)], cwd=tree, env=environment(),
                               capture_output=True, timeout=GROUP_TIMEOUT)
     except subprocess.TimeoutExpired:
         return None, f"timeout {GROUP_TIMEOUT}s"
@@ -314,8 +320,8 @@ def natives(out: Path) -> set:
     return {(r.quantity, r.status, repr(float(r.now))) for r in frame.itertuples()}
 
 
-def reference(workdir: Path, given: Path | None) -> dict:
-    """The unmutated tree's quick runs: per group its gate ids, passing gates and natives;
+def reference(workdir: Path, given: Path | None, quick: bool) -> dict:
+    """The unmutated tree's runs: per group its gate ids, passing gates and natives;
     ``given`` a folder of earlier runs ``out_GROUP`` of the same tree (else run here)."""
     tree = workdir / "reference"
     if given is None:
@@ -327,7 +333,7 @@ def reference(workdir: Path, given: Path | None) -> dict:
         if given:
             summary = json.loads((out / "summary.json").read_text())
         else:
-            summary, reason = run_group(tree, group, out)
+            summary, reason = run_group(tree, group, out, quick)
             if summary is None:
                 raise RuntimeError(f"reference run of {group} failed: {reason}")
         ref[group] = {"ids": {c["id"] for c in summary["checks"]},
@@ -336,7 +342,7 @@ def reference(workdir: Path, given: Path | None) -> dict:
     return ref
 
 
-def run_mutant(mutant: Mutant, ref: dict, workdir: Path) -> dict:
+def run_mutant(mutant: Mutant, ref: dict, workdir: Path, quick: bool) -> dict:
     start = time.perf_counter()
     tree = Path(tempfile.mkdtemp(prefix=f"{mutant.name}-", dir=workdir))
     tracked_copy(tree)
@@ -345,7 +351,7 @@ def run_mutant(mutant: Mutant, ref: dict, workdir: Path) -> dict:
     caught, moved, groups_run = None, False, []
     for group in GROUPS:
         out = tree / f"out_{group}"
-        summary, reason = run_group(tree, group, out)
+        summary, reason = run_group(tree, group, out, quick)
         groups_run.append(group)
         if summary is None:
             caught = f"{group}: run failed ({reason})"
@@ -369,15 +375,17 @@ def run_mutant(mutant: Mutant, ref: dict, workdir: Path) -> dict:
             "what": mutant.why}
 
 
-def write_table(rows: list[dict], out: Path) -> None:
+def write_table(rows: list[dict], out: Path, quick: bool) -> None:
     order = {m.name: i for i, m in enumerate(MUTANTS)}
     frame = pd.DataFrame(sorted(rows, key=lambda r: order.get(r["mutant"], 1e9)))
     frame.to_csv(out / "mutants.csv", index=False)
     physics = frame[(frame.kind == "physics") & (frame.changes_builtin_result == "yes")]
     harness = frame[frame.kind == "harness"]
     lines = ["# Planted mutants: what caught them", "",
-             "Written by `bench/mutants.py` (module doc: method). Quick sampling "
-             "(`crosscheck GROUP --quick`); the `baseline` group never counts as a catch.", "",
+             "Written by `bench/mutants.py` (module doc: method). "
+             + ("Quick sampling (`crosscheck GROUP --quick`)" if quick else
+                "The full sampling of `crosscheck all` (`crosscheck GROUP`)")
+             + "; the `baseline` group never counts as a catch.", "",
              f"- physics mutants changing a built-in result caught by an independent gate: "
              f"{(physics.first_independent_gate != 'none').sum()} of {len(physics)}",
              f"- … caught by a purposeful physics test: "
@@ -397,8 +405,9 @@ def main() -> int:
     parser.add_argument("--only", nargs="+", help="run these mutants only (merged into the table)")
     parser.add_argument("--list", action="store_true", help="list the mutants and check their strings")
     parser.add_argument("--out", default=str(ROOT / "bench"))
-    parser.add_argument("--reference", help="folder of the unmutated tree's quick runs out_GROUP "
+    parser.add_argument("--reference", help="folder of the unmutated tree's runs out_GROUP "
                                             "(default: run them first)")
+    parser.add_argument("--quick", action="store_true", help="the groups' quick sampling")
     args = parser.parse_args()
     check_all()
     if args.list:
@@ -423,15 +432,15 @@ def main() -> int:
                 if r["mutant"] not in args.only]
     workdir = Path(tempfile.mkdtemp(prefix="ujfe-mutants-"))
     start = time.perf_counter()
-    ref = reference(workdir, Path(args.reference) if args.reference else None)
+    ref = reference(workdir, Path(args.reference) if args.reference else None, args.quick)
     print(f"reference runs {time.perf_counter() - start:.0f} s", flush=True)
     lock = threading.Lock()
 
     def one(m: Mutant) -> None:
-        row = run_mutant(m, ref, workdir)
+        row = run_mutant(m, ref, workdir, args.quick)
         with lock:
             rows.append(row)
-            write_table(rows, out)
+            write_table(rows, out, args.quick)
             print(f"{row['seconds']:6.0f} s  {m.name:28s} gate={row['first_independent_gate']}  "
                   f"test={row['first_test']}", flush=True)
 

@@ -49,6 +49,7 @@ def test_the_analytical_group_runs_every_check_it_declares():
         for part in pattern.split(" / "):
             part = part if part.startswith("analytical.") else f"analytical.{part}"
             regex = (re.escape(part).replace("modeN", r"mode\d+").replace("caseN", r"case\d+")
+                     .replace("CASE", r".+")
                      .replace(r"\.\*", r"\..+"))
             assert any(re.fullmatch(regex, i) for i in ids), f"no row for {part}"
 

@@ -55,7 +55,7 @@ CHECKS = [
     ("analytical.convergence_order", "observed order of the cubic element (≈ 4)"),
     ("analytical.case1.free_dofs", "220 free DOF at the study's discretisation"),
     ("analytical.caseN.zero_modes.*", "2 clamped, 6 + 2 free–free, 0 both ends clamped"),
-    ("analytical.CASE.rigid_mass.* / rigid_inertia.*", "the free–free joint's zero modes carry "
+    ("analytical.CASE.rigid_mass.* / CASE.rigid_inertia.*", "the free–free joint's zero modes carry "
      "the mass and inertia tensor of the reference layout's prisms (case1; rect-yoke inclined), "
      "1e-9"),
     ("analytical.invariance.*", "rigid motion, unit system, dense vs sparse"),
