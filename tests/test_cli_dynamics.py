@@ -124,6 +124,32 @@ def test_frf_writes_csv_and_png_files(cli, tmp_path):
     assert all(ax.get_yscale() == "log" for ax in figure.axes)
 
 
+@pytest.mark.parametrize("failure", [OSError(28, "No space left on device"), KeyboardInterrupt()])
+def test_a_file_set_is_written_whole_or_not_at_all(cli, tmp_path, monkeypatch, failure):
+    """superelement writes five files: a failure at the fourth (disk full, or Ctrl-C) leaves
+    the set of an earlier run exactly as it was and no temporary file, never a mix of the two."""
+    out = tmp_path / "se"
+    assert cli("superelement", "case1", "--modes", "3", "--out", str(out))[0] == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    calls = []
+    real = scipy.io.mmwrite
+
+    def failing(target, *args, **kwargs):
+        calls.append(target)
+        if len(calls) == 3:
+            raise failure
+        return real(target, *args, **kwargs)
+
+    monkeypatch.setattr(scipy.io, "mmwrite", failing)
+    code, _, err = cli("superelement", "case1", "--modes", "5", "--out", str(out))
+    if isinstance(failure, OSError):
+        assert (code, err) == (2, f"out: a writable path, got '{out / 'superelement_T.mtx'}' "
+                                  "(No space left on device)\n")
+    else:
+        assert (code, err) == (130, "interrupted by SIGINT: stopped, no partial file left\n")
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
 # --- superelement ---------------------------------------------------------------------------------
 
 def test_superelement_files_reproduce_the_full_models_frequencies(cli, tmp_path, case1):

@@ -36,7 +36,7 @@ from ujfe.errors import InputError
 from ujfe.fe.element import BEAM_THEORIES
 from ujfe.fe.mesh import SUPPORT_KINDS
 from ujfe.io.export import export_dynamic_stiffness, export_json, export_mtx, export_superelement
-from ujfe.io.files import check_file_target, write_atomically
+from ujfe.io.files import check_file_target, write_atomically, write_set
 from ujfe.io.vtk import checked_mode, export_vtu, export_xdmf_animation
 from ujfe.joint.cases import case_name
 from ujfe.validate import number, writable_folder
@@ -163,14 +163,13 @@ def cmd_shapes(args) -> None:
         checked_mode(result, args.gif, "gif")
     stem = case_name(args.case)
     figure = plots.mode_shape_figure(model, result, [n - 1 for n in numbers], args.fraction)
-    write_atomically(out / f"{stem}_modes.png",
-                     lambda tmp: figure.savefig(tmp, format="png", dpi=110))
-    print(out / f"{stem}_modes.png")
+    files = {out / f"{stem}_modes.png": lambda tmp: figure.savefig(tmp, format="png", dpi=110)}
     if args.gif is not None:
         animation = plots.mode_animation(model, result, args.gif - 1, args.fraction)
-        write_atomically(out / f"{stem}_mode{args.gif:03d}.gif",
-                         lambda tmp: animation.save(tmp, writer="pillow", fps=12))
-        print(out / f"{stem}_mode{args.gif:03d}.gif")
+        files[out / f"{stem}_mode{args.gif:03d}.gif"] = lambda tmp: animation.save(
+            tmp, writer="pillow", fps=12)
+    for path in write_set(files):
+        print(path)
 
 
 def cmd_sweep(args) -> None:
@@ -186,10 +185,10 @@ def cmd_sweep(args) -> None:
         print(frequency_matrix(table).to_string(float_format=lambda v: f"{v:.6g}"))
         return
     figure = sweep_figure(table)
-    for name, write in (("sweep.csv", lambda tmp: table.to_csv(tmp, index=False)),
-                        ("sweep.png", lambda tmp: figure.savefig(tmp, format="png", dpi=110))):
-        write_atomically(Path(args.out) / name, write)
-        print(Path(args.out) / name)
+    out = Path(args.out)
+    for path in write_set({out / "sweep.csv": lambda tmp: table.to_csv(tmp, index=False),
+                           out / "sweep.png": lambda tmp: figure.savefig(tmp, format="png", dpi=110)}):
+        print(path)
 
 
 def _add_sweep_parser(sub) -> None:
@@ -215,11 +214,11 @@ def cmd_grid(args) -> None:
     table = modal_grid(base, points, args.modes, args.beam, workers=check_workers(args.workers)
                        if args.scheduler is None else None, scheduler=args.scheduler)
     figure = grid_figure(table, [name for name, _ in sets])
-    for name, write in (("grid.parquet", lambda tmp: table.to_parquet(tmp, index=False)),
-                        ("grid.csv", lambda tmp: table.to_csv(tmp, index=False)),
-                        ("grid.png", lambda tmp: figure.savefig(tmp, format="png", dpi=110))):
-        write_atomically(Path(args.out) / name, write)
-        print(Path(args.out) / name)
+    out = Path(args.out)
+    for path in write_set({out / "grid.parquet": lambda tmp: table.to_parquet(tmp, index=False),
+                           out / "grid.csv": lambda tmp: table.to_csv(tmp, index=False),
+                           out / "grid.png": lambda tmp: figure.savefig(tmp, format="png", dpi=110)}):
+        print(path)
     counts = table["status"].value_counts()
     print(", ".join(f"{counts.get(s, 0)} {s}" for s in ("ok", "invalid", "error")))
 

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import scipy.io
+import scipy.sparse as sp
 from numpy.typing import ArrayLike
 
 from ujfe.analysis.condensation import CraigBampton
@@ -16,7 +17,7 @@ from ujfe.analysis.frf import checked_frequencies
 from ujfe.analysis.model import Model
 from ujfe.errors import InputError
 from ujfe.fe.assembly import DOF_NAMES
-from ujfe.io.files import write_atomically
+from ujfe.io.files import write_atomically, write_set
 
 SCHEMA_VERSION = 1
 
@@ -54,16 +55,16 @@ def export_json(model: Model, path: Path) -> None:
 
 
 def export_mtx(model: Model, directory: Path, stem: str) -> list[Path]:
-    """``stem_M.mtx``, ``stem_K.mtx`` (reduced, free_dofs²) and ``stem_T.mtx`` (u = T q)."""
-    written = []
-    for name, matrix in (("M", model.M_reduced), ("K", model.K_reduced), ("T", model.T)):
-        target = directory / f"{stem}_{name}.mtx"
-        write_atomically(target, lambda tmp, m=matrix, n=name: scipy.io.mmwrite(
-            tmp, m, comment=f"ujfe {stem}: {n} (free DOF order = columns of T; nodal DOF "
-                            f"order ux uy uz rx ry rz, global frame, SI)", symmetry=(
-                "symmetric" if n != "T" else "general")))
-        written.append(target)
-    return written
+    """``stem_M.mtx``, ``stem_K.mtx`` (reduced, free_dofs²) and ``stem_T.mtx`` (u = T q),
+    written as one set (``write_set``)."""
+    def writer(matrix: sp.spmatrix, name: str) -> Callable[[Path], None]:
+        return lambda tmp: scipy.io.mmwrite(
+            tmp, matrix, comment=f"ujfe {stem}: {name} (free DOF order = columns of T; nodal DOF "
+                                 f"order ux uy uz rx ry rz, global frame, SI)",
+            symmetry="symmetric" if name != "T" else "general")
+    return write_set({directory / f"{stem}_{name}.mtx": writer(matrix, name)
+                      for name, matrix in (("M", model.M_reduced), ("K", model.K_reduced),
+                                           ("T", model.T))})
 
 
 def _labels(labels: Iterable[str], n: int) -> list[str]:
@@ -71,11 +72,6 @@ def _labels(labels: Iterable[str], n: int) -> list[str]:
     if len(out) != n or len(set(out)) != n:
         raise InputError(f"labels: {n} distinct DOF labels (one per boundary DOF), got {len(out)}")
     return out
-
-
-def _write(target: Path, write: Callable[[Path], object]) -> Path:
-    write_atomically(target, write)
-    return target
 
 
 def export_dynamic_stiffness(out_dir: Path | str, freqs_hz: ArrayLike | None, D: np.ndarray,
@@ -91,15 +87,14 @@ def export_dynamic_stiffness(out_dir: Path | str, freqs_hz: ArrayLike | None, D:
         raise InputError(f"D: shape (n_freqs={len(f)}, n_boundary, n_boundary), got {D.shape}")
     names = _labels(labels, D.shape[1])
     earlier = _earlier_frequency_count(out / "dynstiff.npz")
-    written = [_write(out / "dynstiff.npz", lambda tmp: np.savez(
-        tmp, freqs_hz=f, D=D, dof_labels=np.array(names)))]
+    files = {out / "dynstiff.npz": lambda tmp: np.savez(tmp, freqs_hz=f, D=D,
+                                                         dof_labels=np.array(names))}
     for k, fk in enumerate(f):
-        written.append(_write(out / f"dynstiff_{k:04d}.mtx", lambda tmp, a=D[k], fk=fk:
-                              scipy.io.mmwrite(tmp, a, symmetry="general", comment=(
-                                  f"ujfe dynamic stiffness D at f = {fk:.17g} Hz; rows/cols: "
-                                  f"dynstiff_dofs.txt; SI, global frame"))))
-    written.append(_write(out / "dynstiff_dofs.txt",
-                          lambda tmp: tmp.write_text("\n".join(names) + "\n")))
+        files[out / f"dynstiff_{k:04d}.mtx"] = lambda tmp, a=D[k], fk=fk: scipy.io.mmwrite(
+            tmp, a, symmetry="general", comment=(f"ujfe dynamic stiffness D at f = {fk:.17g} Hz; "
+                                                 f"rows/cols: dynstiff_dofs.txt; SI, global frame"))
+    files[out / "dynstiff_dofs.txt"] = lambda tmp: tmp.write_text("\n".join(names) + "\n")
+    written = write_set(files)
     # an earlier run at more frequencies wrote more per-frequency files: remove those it
     # recorded (its npz's count), never anything else
     for k in range(len(f), earlier):
@@ -127,14 +122,12 @@ def export_superelement(out_dir: Path | str, cb: CraigBampton, labels: Iterable[
     out = Path(out_dir)
     n_b = len(cb.boundary)
     names = _labels(labels, n_b) + [f"eta{k + 1:03d}" for k in range(cb.K.shape[0] - n_b)]
-    written = [_write(out / "superelement.npz", lambda tmp: np.savez(
+    files = {out / "superelement.npz": lambda tmp: np.savez(
         tmp, M=cb.M, K=cb.K, T=cb.T, boundary=cb.boundary, interior=cb.interior,
-        fixed_interface_hz=cb.fixed_interface_hz, dof_labels=np.array(names)))]
+        fixed_interface_hz=cb.fixed_interface_hz, dof_labels=np.array(names))}
     for name, a in (("M", cb.M), ("K", cb.K), ("T", cb.T)):
-        written.append(_write(out / f"superelement_{name}.mtx", lambda tmp, a=a, name=name:
-                              scipy.io.mmwrite(tmp, a, symmetry="general", comment=(
-                                  f"ujfe Craig-Bampton superelement {name}; coordinates: "
-                                  "superelement_dofs.txt; SI, global frame"))))
-    written.append(_write(out / "superelement_dofs.txt",
-                          lambda tmp: tmp.write_text("\n".join(names) + "\n")))
-    return written
+        files[out / f"superelement_{name}.mtx"] = lambda tmp, a=a, name=name: scipy.io.mmwrite(
+            tmp, a, symmetry="general", comment=(f"ujfe Craig-Bampton superelement {name}; "
+                                                 "coordinates: superelement_dofs.txt; SI, global frame"))
+    files[out / "superelement_dofs.txt"] = lambda tmp: tmp.write_text("\n".join(names) + "\n")
+    return write_set(files)

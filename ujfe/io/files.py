@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 import stat
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 
 from ujfe.errors import InputError
@@ -34,24 +34,47 @@ def write_atomically(target: Path, write: Callable[[Path], object]) -> None:
 
     ``target`` must be absent or a regular file (``check_file_target``); an OSError is an
     InputError naming ``target``, never the temporary file."""
-    check_file_target(target)
+    write_set({target: write})
+
+
+def write_set(files: Mapping[Path, Callable[[Path], object]]) -> list[Path]:
+    """Write several files as one set: each ``write(tmp_path)`` to a temporary file beside its
+    target, and only once every one has been written are they renamed onto their targets. An
+    error or an interrupt while writing leaves every target as it was and no temporary file.
+    Targets must be absent or regular files (``check_file_target``), all checked before the
+    first write; an OSError is an InputError naming the target, never the temporary file.
+    Returns the targets in order."""
+    for target in files:
+        check_file_target(target)
+    temporary: dict[Path, Path] = {}
+    current = next(iter(files), Path())
     try:
-        target.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.",
-                                   suffix=target.suffix)
+        for current, write in files.items():
+            temporary[current] = _temporary_beside(current)
+            write(temporary[current])
+        for current, tmp in temporary.items():
+            os.replace(tmp, current)
     except OSError as error:
-        raise InputError(f"out: a writable path, got {str(target)!r} ({error.strerror})") from None
+        _remove(temporary.values())
+        raise InputError(f"out: a writable path, got {str(current)!r} "
+                         f"({error.strerror or error})") from None
+    except BaseException:
+        _remove(temporary.values())
+        raise
+    return list(files)
+
+
+def _temporary_beside(target: Path) -> Path:
+    """An empty temporary file in ``target``'s folder (made if need be), ordinary modes."""
+    target.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=target.suffix)
     os.close(fd)
     umask = os.umask(0)
     os.umask(umask)
     os.chmod(tmp, 0o666 & ~umask)          # mkstemp makes 0600; give the file ordinary modes
-    try:
-        write(Path(tmp))
-        os.replace(tmp, target)
-    except OSError as error:
-        Path(tmp).unlink(missing_ok=True)
-        raise InputError(f"out: a writable path, got {str(target)!r} "
-                         f"({error.strerror or error})") from None
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    return Path(tmp)
+
+
+def _remove(paths: Iterable[Path]) -> None:
+    for path in paths:
+        path.unlink(missing_ok=True)
