@@ -1,10 +1,13 @@
 """The crosscheck driver: report files, baseline regressions, errors, atomic writes."""
 import json
+import os
+from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 
 from crosscheck.__main__ import main
-from crosscheck.core import registry
+from crosscheck.core import baseline, registry
 from crosscheck.core.group import GroupResult
 from crosscheck.core.records import gate
 
@@ -204,6 +207,23 @@ def test_update_baseline_refuses_partial_runs_and_lists_what_it_accepts(tmp_path
     assert main(["tiny", "--update-baseline", "--out", str(out), "--baseline", str(base)]) == 0
     assert "accepted" in (out / "regressions.csv").read_text()
     assert json.loads((base / "native.json").read_text())["quantities"]["tiny.one"] == 1.0 + 1e-6
+
+
+def test_an_interrupted_baseline_update_leaves_the_old_baseline_and_no_temporary(
+        tmp_path, tiny, monkeypatch):
+    out, base = tmp_path / "out", tmp_path / "base"
+    assert main(["tiny", "--update-baseline", "--out", str(out), "--baseline", str(base)]) == 0
+    before = (base / "native.json").read_text()
+    tiny["tests.tiny"] = tiny_group(1.0 + 1e-6)
+
+    def interrupted(source, target):        # Ctrl-C after the new baseline's temporary file
+        assert Path(source).exists()
+        raise KeyboardInterrupt
+    monkeypatch.setattr(baseline, "os", SimpleNamespace(getpid=os.getpid, replace=interrupted))
+    with pytest.raises(KeyboardInterrupt):
+        main(["tiny", "--update-baseline", "--out", str(tmp_path / "out2"), "--baseline", str(base)])
+    assert [p.name for p in base.iterdir()] == ["native.json"]
+    assert (base / "native.json").read_text() == before
 
 
 def test_out_must_not_be_a_folder_of_other_files(tmp_path, capsys):

@@ -103,9 +103,13 @@ def update_baseline(directory: Path, runs: list[GroupRun]) -> Path:
         quantities.update(run.result.native)
     directory.mkdir(parents=True, exist_ok=True)
     target = directory / "native.json"
+    text = json.dumps({"generated": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+                       "git_commit": git_commit(), "rtol": REGRESSION_RTOL,
+                       "quantities": dict(sorted(quantities.items()))}, indent=1) + "\n"
     tmp = directory / f".native.json.tmp-{os.getpid()}"
-    tmp.write_text(json.dumps({"generated": datetime.now(timezone.utc).isoformat(timespec="seconds"),
-                               "git_commit": git_commit(), "rtol": REGRESSION_RTOL,
-                               "quantities": dict(sorted(quantities.items()))}, indent=1) + "\n")
-    os.replace(tmp, target)
+    try:
+        tmp.write_text(text)
+        os.replace(tmp, target)
+    finally:                    # an interrupt or a full disk leaves the old baseline, no temp
+        tmp.unlink(missing_ok=True)
     return target
