@@ -32,12 +32,8 @@ import numpy as np
 import pinocchio as pin
 
 from crosscheck.engines import floquet
+from crosscheck.engines.loop_closure import close_loop
 
-# Newton on the closure (a pair of direction cosines) stops at 1e-15 or where round-off stops
-# it improving, and fails above CLOSURE_ACCEPT.
-CLOSURE_TOLERANCE = 1e-15
-CLOSURE_ACCEPT = 1e-13
-CLOSURE_MAX_ITERATIONS = 20
 FD_STEP = 1e-5  # central-difference steps of the monodromy: 1e-5 rad and 1e-5 ω_n rad/s
 SPAN = 0.5  # [m] intermediate shaft, cross centre to cross centre (does not enter)
 SHOOT_TOLERANCE = 1e-12  # [rad] periodicity defect at which shooting stops
@@ -113,16 +109,7 @@ class Drive:
         """Closed configuration q at φ₁ [rad], G and J_ω there (Newton from the last q)."""
         q = self.q + self.null * (phi1 - self.q[0])
         q[0] = phi1
-        previous = math.inf
-        for _ in range(CLOSURE_MAX_ITERATIONS):
-            residual, jacobian, j_omega = self._closure(q)
-            norm = float(np.max(np.abs(residual)))
-            if norm <= CLOSURE_TOLERANCE or norm >= previous:
-                break
-            previous = norm
-            q[1:] -= np.linalg.solve(jacobian[:, 1:], residual)
-        if norm > CLOSURE_ACCEPT:
-            raise RuntimeError(f"loop closure failed at phi1={phi1:.6g} rad ({norm:.3g})")
+        q, norm, (_, jacobian, j_omega) = close_loop(self._closure, q, f"phi1 = {phi1:.6g} rad")
         self.worst = max(self.worst, norm)
         self.q = q
         return q, jacobian, j_omega

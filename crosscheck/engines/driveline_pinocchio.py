@@ -23,9 +23,9 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from crosscheck.engines.loop_closure import close_loop
+
 EX, EY, EZ = np.eye(3)
-RESIDUAL = 1e-15          # Newton stops here, or where round-off stops progress
-ACCEPTED = 1e-13
 JERK_STEP = 1e-3          # rad, of the central differences in ``output_jerk``
 
 
@@ -103,17 +103,7 @@ class DriveLine:
         """q on the loop at input angle φ [rad], Newton on the pin angles from ``guess``."""
         q = guess.copy()
         q[0] = phi
-        best = np.inf
-        for _ in range(30):
-            g, C = self._closure(q)
-            residual = float(np.max(np.abs(g)))
-            if residual <= RESIDUAL or residual >= best:
-                break
-            best = residual
-            q[1:] -= np.linalg.solve(C[:, 1:], g)
-        residual = float(np.max(np.abs(self._closure(q)[0])))
-        if residual > ACCEPTED:
-            raise RuntimeError(f"loop closure did not converge at phi = {phi}: {residual:.2e}")
+        q, residual, _ = close_loop(self._closure, q, f"phi = {phi:.6g} rad")
         return q, residual
 
     def output_angle_and_ratio(self, q: np.ndarray) -> tuple[float, float]:

@@ -22,18 +22,12 @@ q̇ that keeps ġ = 0 for ψ' = 1). No formula of ujfe.joint.kinematics enters.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 
-# Newton on the closure: the residual is a pair of direction cosines, so ~1e-16 is the
-# floating-point floor; a handful of iterations reach it from the previous ψ. Newton stops
-# there, or where round-off stops it improving, and fails above CLOSURE_ACCEPT.
-CLOSURE_TOLERANCE = 1e-15
-CLOSURE_ACCEPT = 1e-13
-CLOSURE_MAX_ITERATIONS = 30
+from crosscheck.engines.loop_closure import close_loop
 
 
 @dataclass(frozen=True)
@@ -110,17 +104,7 @@ def solve_closure(cm: CardanModel, psi: float, guess: np.ndarray) -> tuple[np.nd
     Returns q and the final residual max-norm; raises RuntimeError if Newton does not converge.
     """
     q = np.array([psi, guess[1], guess[2]], dtype=float)
-    previous = math.inf
-    for _ in range(CLOSURE_MAX_ITERATIONS):
-        residual, jacobian, _ = _closure(cm, q)
-        norm = float(np.max(np.abs(residual)))
-        if norm <= CLOSURE_TOLERANCE or norm >= previous:
-            break
-        previous = norm
-        q[1:] -= np.linalg.solve(jacobian[:, 1:], residual)
-    if norm > CLOSURE_ACCEPT:
-        raise RuntimeError(f"loop closure did not converge at psi={psi:.6g} rad "
-                           f"(residual {norm:.3g})")
+    q, norm, _ = close_loop(lambda x: _closure(cm, x), q, f"psi = {psi:.6g} rad")
     return q, norm
 
 
