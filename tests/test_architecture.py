@@ -92,8 +92,9 @@ def test_no_import_circle_between_modules():
         state[m] = "open"
         stack.append(m)
         for n in GRAPH[m]:
-            # a package's own __init__ is imported with any of its modules: not an edge back
-            if m.startswith(n + "."):
+            # a package's own __init__ is imported with any of its modules, and a package
+            # naming its submodules (``from ujfe.cli import modal``) names itself: no edge back
+            if m.startswith(n + ".") or n == m:
                 continue
             if state.get(n) == "open":
                 circles.append(stack[stack.index(n):] + [n])
