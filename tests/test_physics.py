@@ -193,3 +193,33 @@ def test_every_part_gets_its_own_section_and_material():
     props = model.mesh.props
     for key in ("A", "Iy", "Iz", "E", "G", "rho"):
         assert np.allclose(getattr(props, key), reference[key], rtol=1e-9, atol=0.0), key
+
+
+def test_floquet_monodromy_is_the_jacobian_of_the_exact_period_map():
+    """The monodromy ujfe integrates along the steady orbit (variational equations with RK4,
+    96 steps) against central differences of the exact flow over one period (scipy DOP853 on
+    G² x″ + G G′ (1 + x′)² + x/r² + (2ζ/r) x′ = 0, REFERENCE.md §6): a variational coefficient
+    that is not the derivative of the equation of motion shows (dropping the G′² of the
+    product rule: 4.9e-2; correct: 9.7e-8, RK4's error)."""
+    from scipy.integrate import solve_ivp
+
+    from ujfe.drive.chain import JointChain
+    from ujfe.drive.floquet import steady_state
+
+    chain = JointChain((np.radians(25.0), np.radians(15.0)), (0.0, np.radians(30.0)))
+    r, zeta, h = 0.8, 0.05, 1e-5
+    orbit = steady_state(chain, r, zeta, tol=1e-13)
+    x0, v0 = float(orbit.x0[()]), float(orbit.v0[()])
+
+    def rhs(tau, y):
+        G, G1, _ = chain.ratio(tau + y[0])
+        return [y[1], -(G * G1 * (1 + y[1]) ** 2 + y[0] / r**2 + 2 * zeta / r * y[1]) / G**2]
+
+    def period(x, v):
+        return solve_ivp(rhs, (0.0, np.pi), [x, v], method="DOP853", rtol=1e-13, atol=1e-15).y[:, -1]
+
+    assert np.allclose(period(x0, v0), [x0, v0], atol=1e-7)          # the orbit is periodic
+    jacobian = np.column_stack([(period(x0 + h, v0) - period(x0 - h, v0)) / (2 * h),
+                                (period(x0, v0 + h) - period(x0, v0 - h)) / (2 * h)])
+    monodromy = np.asarray(orbit.monodromy).reshape(2, 2)
+    assert np.abs(monodromy - jacobian).max() < 1e-5 * np.abs(jacobian).max()
