@@ -154,7 +154,8 @@ class DriveLine:
     def sample(self, phi: np.ndarray, derivatives: bool = False) -> dict:
         """θ_N(φ) − θ_N(0) [rad, continuous], θ_N'/φ' and the largest loop residual, along an
         increasing sweep of φ [rad] starting at 0 (continued from point to point); with
-        ``derivatives`` also ``acceleration`` d²θ_N/dφ² and ``jerk`` d³θ_N/dφ³."""
+        ``derivatives`` also ``acceleration`` d²θ_N/dφ², ``jerk`` d³θ_N/dφ³ and its
+        ``jerk_step`` [rad]."""
         q = np.zeros(self.model.nq)
         theta, ratio, acceleration, jerk, worst = [], [], [], [], 0.0
         for value in phi:
@@ -168,5 +169,6 @@ class DriveLine:
             worst = max(worst, residual)
         out = {"theta": np.unwrap(np.array(theta)), "ratio": np.array(ratio), "residual": worst}
         if derivatives:
-            out.update(acceleration=np.array(acceleration), jerk=np.array(jerk))
+            out.update(acceleration=np.array(acceleration), jerk=np.array(jerk),
+                       jerk_step=JERK_STEP)
         return out

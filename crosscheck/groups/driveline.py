@@ -145,11 +145,10 @@ def kinematics_rows(options: GroupOptions, out: GroupResult) -> dict:
                  "pinocchio", d_theta, 0.0, PIN_THETA_TOL, "abs", detail, error=d_theta),
             gate(f"{prefix}.pinocchio.speed_ratio", NAME, "speed ratio theta_N'/phi' [-]",
                  "pinocchio", d_ratio, 0.0, PIN_RATIO_TOL, "abs", detail, error=d_ratio)]
-        from crosscheck.engines.driveline_pinocchio import JERK_STEP
         _, G1, G2 = JointChain.of_driveline(p).ratio(derivative_phi)
         detail = (f"{len(derivative_phi)} points; ujfe.drive.chain.JointChain.ratio (the turning "
                   f"drive's G′, G″) against Pinocchio's loop at the acceleration level, its "
-                  f"third derivative by Richardson central differences (h = {JERK_STEP:g} rad)")
+                  f"third derivative by Richardson central differences (h = {d['jerk_step']:g} rad)")
         for key, ujfe_value, engine, tolerance, quantity in (
                 ("acceleration", G1, d["acceleration"], PIN_ACC_TOL, PINOCCHIO_ROWS[2][1]),
                 ("jerk", G2, d["jerk"], PIN_JERK_TOL, PINOCCHIO_ROWS[3][1])):
