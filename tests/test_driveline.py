@@ -11,6 +11,7 @@ from ujfe.analysis.substructure import split_joint
 from ujfe.drive.chain import JointChain
 from ujfe.drive.floquet import unstable_bands
 from ujfe.errors import InputError
+from ujfe.fe.sections import Material
 from ujfe.joint import kinematics as kin
 from ujfe.joint.cases import CASES_DIR
 from ujfe.joint.driveline import DriveJoint, DriveLineParameters, DriveShaft, joint_geometry
@@ -142,6 +143,12 @@ def test_turning_drive_in_phase_has_no_band_and_out_of_phase_a_wider_one():
     ({"shafts": (DriveShaft(), DriveShaft(diameter=0.06), DriveShaft())},
      "joints[1].cross_pin_length: must exceed the diameters of the shafts it joins (0.06 m), got 0.05"),
     ({"output_end": "glued"}, "supports.output_end: one of free, clamped, pinned, elastic, got 'glued'"),
+    # the one-joint case's documented ranges hold for a drive line's supports and material too
+    ({"output_end": "elastic", "bearing_stiffness": (1e14,) * 6},
+     "supports.bearing_stiffness: a finite number in [0, 1e+13] (kx ky kz [N/m], krx kry krz "
+     "[N m/rad]), got 100000000000000.0"),
+    ({"material": Material(1e3, 7850.0, 0.3)},
+     "material.E: a finite number in [1e+06, 1e+13] [Pa], got 1000.0"),
 ])
 def test_bad_input_is_one_line(change, message):
     with pytest.raises(InputError) as info:

@@ -31,10 +31,10 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ujfe.errors import InputError
-from ujfe.fe.mesh import SUPPORT_KINDS, Mesh
+from ujfe.fe.mesh import Mesh
 from ujfe.fe.sections import Material, hollow_circle, rectangle
 from ujfe.joint.builder import JointSegment, ShaftSegment, compose
-from ujfe.joint.parameters import MAX_DOFS, STEEL
+from ujfe.joint.parameters import MAX_DOFS, STEEL, check_material, check_supports
 from ujfe.validate import integer, number
 
 
@@ -139,23 +139,6 @@ def chain_phases(yoke_phases: Sequence[float], planes: Sequence[float]) -> tuple
     return tuple(phases)
 
 
-def _check_supports(p: DriveLineParameters) -> None:
-    for end in ("input_end", "output_end"):
-        if getattr(p, end) not in SUPPORT_KINDS:
-            raise InputError(f"supports.{end}: one of {', '.join(SUPPORT_KINDS)}, "
-                             f"got {getattr(p, end)!r}")
-    stiffness = p.bearing_stiffness
-    if not isinstance(stiffness, tuple) or len(stiffness) != 6:
-        raise InputError(f"supports.bearing_stiffness: six numbers >= 0 (kx ky kz [N/m], "
-                         f"krx kry krz [N m/rad]), got {stiffness!r}")
-    for k in stiffness:
-        number("supports.bearing_stiffness", k, low_open=False,
-               what=" (kx ky kz [N/m], krx kry krz [N m/rad])")
-    if "elastic" in (p.input_end, p.output_end) and not any(k > 0 for k in stiffness):
-        raise InputError(f"supports.bearing_stiffness: at least one positive spring for an "
-                         f"elastic support, got {list(stiffness)!r}")
-
-
 def _check_joint(where: str, j: object, shafts: tuple) -> None:
     if not isinstance(j, DriveJoint):
         raise InputError(f"{where}: a table of {', '.join(JOINT_FIELDS)}, got {j!r}")
@@ -198,15 +181,13 @@ def validate_driveline(p: DriveLineParameters) -> None:
         _check_joint(f"joints[{i}]", j, p.shafts[i - 1:i + 1])
     if not isinstance(p.material, Material):
         raise InputError(f"material: a Material(E, density, poisson), got {p.material!r}")
-    number("material.E", p.material.E, what=" [Pa]")
-    number("material.density", p.material.density, what=" [kg/m^3]")
-    number("material.poisson", p.material.poisson, low_open=False, high=0.5)
+    check_material("material", p.material)
     # the study's node count per joint (four yoke branches, two pins, three shared nodes)
     dofs = 6 * (sum(s.elements for s in p.shafts) + sum(
         4 * j.yoke_branch_elements + 2 * j.cross_pin_elements + 3 for j in p.joints))
     if dofs > MAX_DOFS:
         raise InputError(f"mesh: at most {MAX_DOFS} DOF (6 per node) in all, got {dofs}")
-    _check_supports(p)
+    check_supports(p)
 
 
 def _rx(angle: float) -> np.ndarray:

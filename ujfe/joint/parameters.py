@@ -155,6 +155,26 @@ def check_material(where: str, material: Material) -> None:
     number(f"{where}.poisson", material.poisson, low_open=False, high=0.5)
 
 
+def check_supports(p: object) -> None:
+    """``p.input_end``, ``p.output_end`` (``SUPPORT_KINDS``) and ``p.bearing_stiffness`` (six
+    springs in [0, ``BEARING_MAX``], one > 0 for an elastic support) of a one-joint case or a
+    drive line; InputError naming ``supports.<field>``."""
+    for end in ("input_end", "output_end"):
+        if getattr(p, end) not in SUPPORT_KINDS:
+            raise InputError(f"supports.{end}: one of {', '.join(SUPPORT_KINDS)}, "
+                             f"got {getattr(p, end)!r}")
+    stiffness = p.bearing_stiffness
+    if isinstance(stiffness, (str, bytes)) or not hasattr(stiffness, "__len__") or len(stiffness) != 6:
+        raise InputError(f"supports.bearing_stiffness: six numbers >= 0 (kx ky kz [N/m], "
+                         f"krx kry krz [N m/rad]), got {stiffness!r}")
+    for k in stiffness:
+        number("supports.bearing_stiffness", k, low_open=False, high=BEARING_MAX, high_open=False,
+               what=" (kx ky kz [N/m], krx kry krz [N m/rad])")
+    if "elastic" in (p.input_end, p.output_end) and not any(k > 0 for k in stiffness):
+        raise InputError(f"supports.bearing_stiffness: at least one positive spring for an "
+                         f"elastic support, got {list(stiffness)!r}")
+
+
 def validate_parameters(p: JointParameters) -> None:
     """Check a ``JointParameters``; raises InputError on the first bad field."""
     for name in GEOMETRY_FIELDS:
@@ -176,20 +196,7 @@ def validate_parameters(p: JointParameters) -> None:
     if dofs > MAX_DOFS:
         raise InputError(f"mesh: at most {MAX_DOFS} DOF (6 per node) in all, got {dofs} from "
                          f"{', '.join(f'{k} = {v}' for k, v in counts.items())}")
-    for end in ("input_end", "output_end"):
-        if getattr(p, end) not in SUPPORT_KINDS:
-            raise InputError(f"supports.{end}: one of {', '.join(SUPPORT_KINDS)}, "
-                             f"got {getattr(p, end)!r}")
-    stiffness = p.bearing_stiffness
-    if isinstance(stiffness, (str, bytes)) or not hasattr(stiffness, "__len__") or len(stiffness) != 6:
-        raise InputError(f"supports.bearing_stiffness: six numbers >= 0 (kx ky kz [N/m], "
-                         f"krx kry krz [N m/rad]), got {stiffness!r}")
-    for k in stiffness:
-        number("supports.bearing_stiffness", k, low_open=False, high=BEARING_MAX, high_open=False,
-               what=" (kx ky kz [N/m], krx kry krz [N m/rad])")
-    if "elastic" in (p.input_end, p.output_end) and not any(k > 0 for k in stiffness):
-        raise InputError(f"supports.bearing_stiffness: at least one positive spring for an "
-                         f"elastic support, got {list(stiffness)!r}")
+    check_supports(p)
     number("joint.alpha_deg", p.alpha_deg, low_open=False, high=90.0, what=" [deg]")
     number("joint.psi_deg", p.psi_deg, low=-PSI_LIMIT, low_open=False, high=PSI_LIMIT,
            high_open=False, what=" [deg]")
