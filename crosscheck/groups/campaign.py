@@ -38,6 +38,7 @@ from crosscheck.compare.flexible import (
 from crosscheck.core.group import GroupOptions, GroupResult
 from crosscheck.core.records import Check, error_ratio, error_row
 from crosscheck.core.registry import Group, Option
+from ujfe.analysis.cluster import check_scheduler, dask_client, map_tasks
 from ujfe.errors import InputError
 from ujfe.joint.cases import case_text
 from ujfe.joint.parameters import JointParameters
@@ -136,8 +137,6 @@ def run_geometries(tasks: list[tuple[int, JointParameters]], scheduler: str | No
     """``geometry_rows`` of every task, on the Dask cluster at ``scheduler`` or here."""
     if scheduler is None:
         return [("ok", geometry_rows(task)) for task in tasks]
-    from ujfe.analysis.cluster import dask_client, map_tasks
-
     with dask_client(scheduler=scheduler) as client:
         return map_tasks(client, geometry_rows, tasks)
 
@@ -183,11 +182,10 @@ def check_n(values: tuple) -> None:
             raise InputError(f"n: an integer in [1, {MAX_N}], got {value}")
 
 
-def check_scheduler(values: tuple) -> None:
-    """InputError unless the address is ``tcp://host:port`` (tls, inproc also)."""
+def check_schedulers(values: tuple) -> None:
+    """InputError unless each address is one ``ujfe.analysis.cluster`` accepts."""
     for value in values:
-        if not value.startswith(("tcp://", "tls://", "inproc://")):
-            raise InputError(f"scheduler: an address tcp://host:port, got {value!r}")
+        check_scheduler(value)
 
 
 GROUP = Group(NAME, "randomised geometries (rectangular yokes, hollow shafts, inclined joints, "
@@ -197,4 +195,4 @@ GROUP = Group(NAME, "randomised geometries (rectangular yokes, hollow shafts, in
                        Option("seed", "campaign_seed", f"seed of the draw (default {SEED})",
                               "SEED", int),
                        Option("scheduler", "scheduler", "run the geometries on this Dask "
-                              "scheduler", "tcp://HOST:PORT", str, check_scheduler)))
+                              "scheduler", "tcp://HOST:PORT", str, check_schedulers)))

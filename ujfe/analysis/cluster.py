@@ -33,6 +33,14 @@ def check_workers(workers: int | None) -> int:
     return workers
 
 
+def check_scheduler(scheduler: object) -> str:
+    """A scheduler address ``tcp://host:port`` (``tls://``, ``inproc://`` also), else
+    InputError; not yet whether anything answers there."""
+    if not isinstance(scheduler, str) or not scheduler.startswith(("tcp://", "tls://", "inproc://")):
+        raise InputError(f"scheduler: an address tcp://host:port, got {scheduler!r}")
+    return scheduler
+
+
 @contextlib.contextmanager
 def dask_client(workers: int | None = None, scheduler: str | None = None) -> Iterator:
     """A ``distributed.Client``: on ``scheduler`` when given, else on a local cluster of
@@ -40,8 +48,7 @@ def dask_client(workers: int | None = None, scheduler: str | None = None) -> Ite
     from distributed import Client, LocalCluster
 
     if scheduler is not None:
-        if not isinstance(scheduler, str) or not scheduler.startswith(("tcp://", "tls://", "inproc://")):
-            raise InputError(f"scheduler: an address tcp://host:port, got {scheduler!r}")
+        check_scheduler(scheduler)
         try:
             client = Client(scheduler, timeout="10s")
         except OSError as error:
