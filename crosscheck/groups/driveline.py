@@ -20,9 +20,9 @@
 - ``driveline.<line>.constant_velocity``: the spread of θ_N'/φ' of the lines that should turn
   at constant velocity (equal angles, yokes compensating the bend planes), against 0;
 - ``driveline.<case>.mechanism_count.ujfe`` / ``.exudyn`` (each against the mobility of
-  the topology) / ``.modeNN`` / ``.mac``: the flexible line rebuilt in
-  exudyn from ujfe's mesh (``crosscheck.compare.flexible``), Richardson-extrapolated from the
-  1x/2x/4x meshes, as the modal group does for one joint;
+  the topology) / ``.exudyn.modeNN`` / ``.exudyn.modeNN.mac``: the flexible line rebuilt in
+  exudyn from ujfe's mesh, Richardson-extrapolated from the 1x/2x/4x meshes, with the modal
+  group's gates (``crosscheck.compare.flexible.mode_rows``);
 - ``driveline.turning.*``: the turning drive (``ujfe.drive``) of an in-phase Z line has no
   unstable band and its Floquet multipliers stay on the unit circle; a 90° out-of-phase line
   has a wider principal band than one joint.
@@ -40,11 +40,11 @@ from matplotlib.figure import Figure
 from crosscheck.compare.flexible import (
     exudyn_available,
     mechanism_row,
+    mode_rows,
     reason,
     solved_levels,
     track_modes,
 )
-from crosscheck.compare.modes import extrapolate
 from crosscheck.core.group import GroupOptions, GroupResult, with_units
 from crosscheck.core.records import error_row, gate
 from crosscheck.core.registry import Group
@@ -59,8 +59,6 @@ EXAMPLES = CASES_DIR / "drivelines"
 PIN_THETA_TOL = 1e-10      # rad, abs (the single joint's, crosscheck/groups/kinematics.py)
 PIN_RATIO_TOL = 1e-9       # rel
 CV_TOL = 1e-12             # spread of the speed ratio of a constant-velocity line
-FREQ_TOL = 1e-3            # rel, as the modal group
-MAC_TOL = 0.99
 UNIT_CIRCLE_TOL = 1e-9     # | |mu| - 1 | of the in-phase Z line's multipliers
 FLEX_LEVELS, GATED = (1, 2, 4), 10   # modes 11-12 (101 Hz) need 8x for exudyn
 PIN_ACC_TOL = 1e-12        # abs, round-off of the closed loop (≤ 1.1e-16 measured)
@@ -290,21 +288,14 @@ def flexible_rows(options: GroupOptions, out: GroupResult) -> None:
         levels = list(solved_levels(case, FLEX_LEVELS, GATED + 6))
         # each engine's zero modes against the mobility of the topology, not each other
         out.checks += [mechanism_row(NAME, label, levels, engine) for engine in ("ujfe", "exudyn")]
-        tracked = track_modes(levels, GATED)
-        rows = []
+        # frequency and MAC gates as the modal group and the campaign write them
+        rows, table, _ = mode_rows(NAME, label, track_modes(levels, GATED), levels)
+        out.checks += rows
         for k in range(GATED):
-            u, e = extrapolate(tracked.ujfe[k]), extrapolate(tracked.exudyn[k])
             out.native[f"{NAME}.{label}.mode{k + 1:02d}_hz"] = float(levels[0].ujfe_f[k])
-            out.checks.append(gate(f"{NAME}.{label}.mode{k + 1:02d}", NAME,
-                                   "natural frequency [Hz], Richardson 1x/2x/4x", "exudyn", u, e,
-                                   FREQ_TOL, detail=f"MAC {tracked.mac[k, -1]:.5f}"))
-            rows.append({"case": label, "mode": k + 1, "ujfe_1x_hz": levels[0].ujfe_f[k],
-                         "ujfe_hz": u, "exudyn_hz": e, "rel_diff": e and abs(u - e) / e,
-                         "mac": tracked.mac[k, -1]})
-        low = float(tracked.mac[:, -1].min())
-        out.checks.append(gate(f"{NAME}.{label}.mac", NAME, "smallest subspace MAC, finest mesh",
-                               "exudyn", low, 1.0, 1.0 - MAC_TOL, "abs"))
-        out.tables[f"driveline_frequencies_{label.replace('-', '_')}"] = pd.DataFrame(rows)
+        table.insert(0, "case", label)
+        table.insert(2, "ujfe_1x_hz", levels[0].ujfe_f[:GATED])
+        out.tables[f"driveline_frequencies_{label.replace('-', '_')}"] = table
 
 
 def turning_rows(options: GroupOptions, out: GroupResult) -> None:
@@ -360,7 +351,7 @@ GROUP = Group(
             ("driveline.LINE.exudyn.theta / speed / mean_speed",
              "chain closed form vs exudyn rigid time integration at 3000 rpm (7 lines, half a "
              "turn), every shaft 1..N: theta_k(t) 1e-6 rad, theta_k'(t) 1e-5, mean speed 1e-6"),
-            ("driveline.CASE.mechanism_count.ujfe / .exudyn / modeNN / mac",
+            ("driveline.CASE.mechanism_count.ujfe / .exudyn / exudyn.modeNN[.mac]",
              "flexible line vs exudyn: zero modes, 10 frequencies 1e-3, MAC 0.99"),
             ("driveline.turning.*", "in-phase Z: no band, |mu| = 1; out of phase: wider band")),
     order=60, cost=18)
