@@ -114,14 +114,16 @@ def _growth(engine, steps: int, beta: float, r: float, zeta: float) -> float:
     return engine.perturbation_growth(J, K, c, beta, r * OMEGA_N, steps)["growth"]
 
 
-def floquet_rows(result: GroupResult, quick: bool) -> list[dict]:
-    """Multipliers at the spot points: ujfe against Pinocchio and exudyn, per bend angle."""
-    spots = []
+def floquet_rows(result: GroupResult, quick: bool) -> tuple[list[dict], list[dict]]:
+    """Multipliers at the spot points: ujfe against Pinocchio and exudyn, per bend angle;
+    returns the spot points and ujfe's principal band edges, rows for the report's tables."""
+    spots, edges = [], []
     for deg in BETAS_DEG[-1:] if quick else BETAS_DEG:
         beta, chain = math.radians(deg), JointChain.single(math.radians(deg))
         band = unstable_bands(chain, 0.0, 0.9, 1.1, scan=201)[0]
-        result.native[f"{NAME}.beta{_tag(deg)}.principal.r_low"] = band.r_low
-        result.native[f"{NAME}.beta{_tag(deg)}.principal.r_high"] = band.r_high
+        for side in ("r_low", "r_high"):
+            result.native[f"{NAME}.beta{_tag(deg)}.principal.{side}"] = getattr(band, side)
+            edges.append({"beta_deg": deg, "edge": side, "r": getattr(band, side)})
         points = spot_points(band.r_low, band.r_high, quick)
         r = np.array([p[0] for p in points])
         zeta = np.array([p[1] for p in points])
@@ -150,7 +152,7 @@ def floquet_rows(result: GroupResult, quick: bool) -> list[dict]:
                 "spot points on the wrong side of |μ| = 1 [-]", engine, count, 0, 0, "abs",
                 f"{sum(p[2] for p in points)} inside ujfe's band ({band.r_low:.6f} … "
                 f"{band.r_high:.6f}, ζ = 0), {sum(not p[2] for p in points)} outside (ζ = 0.02)"))
-    return spots
+    return spots, edges
 
 
 def _revolution(module, steps: int, beta: float, speed: float, c: float) -> dict:
@@ -198,7 +200,7 @@ def response_rows(result: GroupResult) -> dict:
                 f"x0 = {x0:.9f} rad, ẋ0 = {v0:.9f} rad/s; Pinocchio shooting to 1e-12 rad",
                 error=defect))
             # the same motion through both models' inverse dynamics
-            rate = _rate(drive, native)
+            rate = native["phi_rate"]
             acc = drive.accelerations(speed * run["t"], native["phi"], speed, rate)[1]
             ours = drive.driving_torque(native["phi"], rate, acc)
             pin = drive_pinocchio.Drive(J, beta)
@@ -211,11 +213,6 @@ def response_rows(result: GroupResult) -> dict:
                 f"{len(ours)} states of ujfe's orbit (β = {deg:g}°, r = {r:g}); both exact",
                 error=worst))
     return curves
-
-
-def _rate(drive: Drive, native: dict) -> np.ndarray:
-    """φ̇ [rad/s] along a ujfe run, from its load speed θ̇_L = G φ̇."""
-    return native["load_speed"] / drive.chain.ratio(native["phi"])[0]
 
 
 def loads_rows(result: GroupResult) -> None:
@@ -355,7 +352,7 @@ def response_figure(curves: dict) -> Figure:
 
 def run(options: GroupOptions) -> GroupResult:
     result = GroupResult()
-    spots = floquet_rows(result, options.quick)
+    spots, principal = floquet_rows(result, options.quick)
     curves = response_rows(result)
     loads_rows(result)
     edges = closed_rows(result)
@@ -363,8 +360,7 @@ def run(options: GroupOptions) -> GroupResult:
         pd.DataFrame(spots), r=R_UNIT, zeta="damping ratio [-]", ujfe="max |μ| [-]",
         pinocchio="max |μ| [-]", exudyn="max |μ| [-]")
     result.tables["drive_band_edges"] = pd.DataFrame(
-        [{"beta_deg": float(k.split(".")[1][4:].replace("p", ".")), "edge": k.rsplit(".", 1)[1],
-          "r": v} for k, v in result.native.items() if ".principal." in k] +
+        principal +
         [{"beta_deg": e["beta_deg"], "edge": side, "r": e[side],
           "small_angle_estimate": e[f"estimate_{side[2:]}"]} for e in edges
          for side in ("r_low", "r_high")])

@@ -114,7 +114,8 @@ class Drive:
         """Time response [s, rad, rad/s] from φ = θ_d + twist, both turning at ``speed`` [rad/s].
 
         A constant-speed driver keeps θ_d = Ω t. Returns arrays t, theta_driver, phi,
-        load_angle, load_speed (dθ_L/dt = G φ̇ [rad/s]), twist, shaft_torque [N m].
+        phi_rate (φ̇ [rad/s]), load_angle, load_speed (dθ_L/dt = G φ̇ [rad/s]), twist,
+        shaft_torque [N m].
         Integrated by scipy's DOP853 to rtol 1e-10.
         """
         speed = positive("speed", speed)
@@ -132,7 +133,7 @@ class Drive:
         theta_d = speed * t if self.driver_inertia is None else sol.y[0]
         rate_d = speed if self.driver_inertia is None else sol.y[2]
         x = sol.y[1] - theta_d
-        return {"t": t, "theta_driver": theta_d, "phi": sol.y[1],
+        return {"t": t, "theta_driver": theta_d, "phi": sol.y[1], "phi_rate": sol.y[3],
                 "load_angle": self.chain.output_angle(sol.y[1]),
                 "load_speed": self.chain.ratio(sol.y[1])[0] * sol.y[3], "twist": x,
                 "shaft_torque": self.stiffness * x + self.damping * (sol.y[3] - rate_d)}
