@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from contextlib import nullcontext
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
@@ -110,11 +111,8 @@ def modal_grid(base: JointParameters, points: list[dict], n_modes: int = 10,
         tasks.append((params, n_modes, beam))
         where.append(len(rows) - 1)
     if tasks:
-        if client is None:
-            with dask_client(workers, scheduler) as own:
-                outcome = map_tasks(own, point_modes, tasks, progress=progress)
-        else:
-            outcome = map_tasks(client, point_modes, tasks, progress=progress)
+        with dask_client(workers, scheduler) if client is None else nullcontext(client) as on:
+            outcome = map_tasks(on, point_modes, tasks, progress=progress)
         for row, (status, value) in zip(where, outcome):
             if status == "ok":
                 rows[row].update(value)
