@@ -6,9 +6,9 @@ import math
 import numpy as np
 import pytest
 
+from ujfe.cli import drive as cli
 from ujfe.drive import (
     JointChain,
-    cli,
     continue_branches,
     cross_moment,
     damping_threshold,

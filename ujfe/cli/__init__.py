@@ -2,8 +2,8 @@
 
 Bad input of any kind ends in one line on stderr naming the argument or field and what is
 allowed, exit code 2, and nothing written. The commands live in ``modal`` (cases, modal,
-export, shapes, sweep, grid), ``dynamics`` (frf, superelement, dynstiff) and ``ujfe.drive.cli``
-(drive); ``common`` holds what they share.
+export, shapes, sweep, grid), ``dynamics`` (frf, superelement, dynstiff) and ``drive``
+(the turning drive); ``common`` holds what they share.
 """
 from __future__ import annotations
 
@@ -14,9 +14,8 @@ import warnings
 
 import numpy as np
 
-from ujfe.cli import dynamics, modal
+from ujfe.cli import drive, dynamics, modal
 from ujfe.cli.common import OneLineParser
-from ujfe.drive import cli as drive_cli
 from ujfe.errors import InputError
 
 __all__ = ["OneLineParser", "build_parser", "main"]
@@ -27,7 +26,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     modal.add_parsers(sub)
     dynamics.add_parsers(sub)
-    drive_cli.add_parser(sub).set_defaults(run=drive_cli.run)
+    drive.add_parser(sub).set_defaults(run=drive.run)
     return parser
 
 
