@@ -253,3 +253,29 @@ def test_case_outputs_are_dataframes_and_labelled_figures(tmp_path):
         assert ZERO_NOTE in ax.get_title(), name
         assert "[" in ax.get_xlabel() and "[" in ax.get_ylabel(), name
         assert ax.get_legend() is not None, name
+
+
+def test_case_form_refuses_a_bad_out_before_any_work_and_writes_its_files_as_one_set(
+        cli, tmp_path, monkeypatch):
+    """``--out`` naming a file: one line, exit 2, the file untouched. A failure while
+    writing (the fourth figure, say) leaves no table or figure of the run behind."""
+    occupied = tmp_path / "occupied"
+    occupied.write_text("keep")
+    argv = ("drive", "case1", "--J", "0.01", "--rmin", "0.9", "--rmax", "1.1")
+    assert cli(*argv, "--out", str(occupied)) == (
+        2, "", f"out: a directory for the drive's CSV tables and PNG figures, got "
+               f"'{occupied}'\n")
+    assert occupied.read_text() == "keep"
+    from matplotlib.figure import Figure
+    real, calls = Figure.savefig, []
+
+    def failing(self, *args, **kwargs):
+        calls.append(1)
+        if len(calls) == 2:
+            raise OSError(28, "No space left on device")
+        return real(self, *args, **kwargs)
+    monkeypatch.setattr(Figure, "savefig", failing)
+    out = tmp_path / "run"
+    code, _, err = cli(*argv, "--out", str(out))
+    assert code == 2 and err.endswith("(No space left on device)\n")
+    assert list(out.iterdir()) == []

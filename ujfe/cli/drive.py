@@ -9,16 +9,17 @@ from __future__ import annotations
 import argparse
 import json
 import math
-from pathlib import Path
 
 import numpy as np
 
+from ujfe.cli.common import out_directory
 from ujfe.drive.chain import JointChain
 from ujfe.drive.fe import drive_from_case
 from ujfe.drive.floquet import unstable_bands
 from ujfe.drive.model import Drive, bend_angle, positive
 from ujfe.drive.results import outputs
 from ujfe.errors import InputError
+from ujfe.io.files import write_set
 
 
 def add_parser(subparsers) -> argparse.ArgumentParser:
@@ -41,12 +42,17 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
 
 
 def run(args) -> int:
-    """Run the ``drive`` subcommand; InputError for bad input (the CLI prints it, exit 2)."""
+    """Run the ``drive`` subcommand; InputError for bad input (the CLI prints it, exit 2),
+    every argument and the output folder checked before any work."""
     beta = bend_angle("beta", args.beta)
     zeta = positive("zeta", args.zeta, allow_zero=True)
     r_min, r_max = positive("rmin", args.rmin), positive("rmax", args.rmax)
     if r_max <= r_min:
         raise InputError(f"rmax: a number > rmin ({r_min:g}), got {args.rmax}")
+    if args.case is not None:
+        out = out_directory(args.out or ".", "the drive's CSV tables and PNG figures")
+        loads = (positive("r-response", args.r_response), positive("torque", args.torque),
+                 positive("spacing", args.spacing))
     chain = JointChain.single(beta)
     if args.case is None:
         if args.J is None or args.k is None:
@@ -61,7 +67,12 @@ def run(args) -> int:
     if args.case is not None:
         summary["source"] = {key: (float(v) if isinstance(v, (float, np.floating)) else v)
                              for key, v in drive.source.items()}
-        _write_outputs(args, drive, chain, zeta, r_min, r_max, bands)
+        tables, figures = outputs(drive, chain, zeta, r_min, r_max, bands,
+                                  math.degrees(beta), *loads)
+        write_set({**{out / f"{name}.csv": lambda tmp, t=table: t.to_csv(
+                          tmp, index=False, float_format="%.10g") for name, table in tables.items()},
+                   **{out / f"{name}.png": lambda tmp, f=fig: f.savefig(tmp, format="png", dpi=120)
+                      for name, fig in figures.items()}})
     if args.format == "json":
         print(json.dumps(summary))
     else:
@@ -70,16 +81,3 @@ def run(args) -> int:
             where = f", {b.branch}" if b.branch else ""
             print(f"{b.kind:>10}  r {b.r_low:.6f} … {b.r_high:.6f}  (ends: {' / '.join(b.ends)}{where})")
     return 0
-
-
-def _write_outputs(args, drive, chain, zeta, r_min, r_max, bands) -> None:
-    out = Path(args.out or ".")
-    out.mkdir(parents=True, exist_ok=True)
-    beta_deg = math.degrees(chain.betas[0])
-    tables, figures = outputs(drive, chain, zeta, r_min, r_max, bands, beta_deg,
-                              positive("r-response", args.r_response),
-                              positive("torque", args.torque), positive("spacing", args.spacing))
-    for name, table in tables.items():
-        table.to_csv(out / f"{name}.csv", index=False, float_format="%.10g")
-    for name, fig in figures.items():
-        fig.savefig(out / f"{name}.png", dpi=120)
