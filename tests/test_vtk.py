@@ -82,3 +82,15 @@ def test_a_failed_write_leaves_no_file(case1, tmp_path, monkeypatch):
     with pytest.raises(InputError, match=r"^out: a writable path, got .*case1\.vtu' \(disk full\)$"):
         export_vtu(model, result, tmp_path / "case1.vtu")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_cli_vtu_export_is_one_set(cli, tmp_path, monkeypatch):
+    """The VTU and its XDMF animation are written together: a failure writing the animation
+    leaves no VTU either."""
+    def fail(*args, **kwargs):
+        raise OSError(28, "No space left on device")
+    monkeypatch.setattr(meshio.xdmf, "TimeSeriesWriter", fail)
+    out_dir = tmp_path / "vtk"
+    code, _, err = cli("export", "case1", "--format", "vtu", "--modes", "6", "--out", str(out_dir))
+    assert code == 2 and err.endswith("(No space left on device)\n")
+    assert list(out_dir.iterdir()) == []

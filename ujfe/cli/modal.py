@@ -23,7 +23,7 @@ from ujfe.errors import InputError
 from ujfe.fe.element import BEAM_THEORIES
 from ujfe.io.export import export_json, export_mtx
 from ujfe.io.files import write_atomically, write_set
-from ujfe.io.vtk import checked_mode, export_vtu, export_xdmf_animation
+from ujfe.io.vtk import checked_mode, vtu_writer, xdmf_writer
 from ujfe.joint.cases import case_name
 
 DEFAULT_VTU_MODES = 20
@@ -74,8 +74,9 @@ def cmd_export(args) -> None:
         # checked before anything is written: one line and no files for a bad --animate
         mode = checked_mode(result, int(np.argmax(~result.is_zero)) + 1 if args.animate is None
                             else args.animate)
-        print(export_vtu(model, result, out / f"{stem}.vtu"))
-        print(export_xdmf_animation(model, result, mode, out / f"{stem}_mode{mode:03d}.xdmf"))
+        for path in write_set({out / f"{stem}.vtu": vtu_writer(model, result),
+                               out / f"{stem}_mode{mode:03d}.xdmf": xdmf_writer(model, result, mode)}):
+            print(path)
     else:
         for path in export_mtx(model, out, stem):
             print(path)

@@ -16,6 +16,7 @@ XML after meshio has written it.
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
+from collections.abc import Callable
 from pathlib import Path
 
 import meshio
@@ -69,15 +70,20 @@ def add_field_data(path: Path, fields: dict[str, np.ndarray]) -> None:
     tree.write(path, xml_declaration=True, encoding="utf-8")
 
 
-def export_vtu(model: Model, result: ModalResult, path: Path) -> Path:
-    """Write the VTU file of the module docstring at ``path``, atomically."""
+def vtu_writer(model: Model, result: ModalResult) -> Callable[[Path], None]:
+    """The writer (``path -> None``) of the VTU file of the module docstring, for
+    ``write_atomically`` or, with the animation, ``write_set``."""
     mesh, fields = modes_mesh(model, result)
 
     def write(tmp: Path) -> None:
         mesh.write(tmp, file_format="vtu")
         add_field_data(tmp, fields)
+    return write
 
-    write_atomically(path, write)
+
+def export_vtu(model: Model, result: ModalResult, path: Path) -> Path:
+    """Write the VTU file of the module docstring at ``path``, atomically."""
+    write_atomically(path, vtu_writer(model, result))
     return path
 
 
@@ -95,10 +101,10 @@ def checked_mode(result: ModalResult, mode: int | np.integer, field: str = "anim
     return int(mode)
 
 
-def export_xdmf_animation(model: Model, result: ModalResult, mode: int, path: Path,
-                          frames: int = ANIMATION_FRAMES) -> Path:
-    """Write the XDMF time series of mode ``mode`` (1-based, as in the modal table) at
-    ``path``, atomically; InputError for a mode ``result`` does not have."""
+def xdmf_writer(model: Model, result: ModalResult, mode: int,
+                frames: int = ANIMATION_FRAMES) -> Callable[[Path], None]:
+    """The writer (``path -> None``) of the XDMF time series of mode ``mode`` (1-based, as in
+    the modal table); InputError for a mode ``result`` does not have."""
     checked_mode(result, mode)
     shape = result.shapes[:, :, mode - 1]
     f = float(result.frequencies_hz[mode - 1])
@@ -112,6 +118,12 @@ def export_xdmf_animation(model: Model, result: ModalResult, mode: int, path: Pa
                 writer.write_data(t, point_data={"displacement": amplitude * shape[:, :3],
                                                  "rotation": amplitude * shape[:, 3:]},
                                   cell_data={"component": [codes]})
+    return write
 
-    write_atomically(path, write)
+
+def export_xdmf_animation(model: Model, result: ModalResult, mode: int, path: Path,
+                          frames: int = ANIMATION_FRAMES) -> Path:
+    """Write the XDMF time series of mode ``mode`` (1-based, as in the modal table) at
+    ``path``, atomically; InputError for a mode ``result`` does not have."""
+    write_atomically(path, xdmf_writer(model, result, mode, frames))
     return path
