@@ -508,10 +508,13 @@ def test_dynstiff_removes_only_its_own_earlier_frequency_files(tmp_path, cli):
 # --- interrupts -----------------------------------------------------------------------------
 
 def start_kinematics(out: Path) -> subprocess.Popen:
+    """The run as a user starts it in a terminal: SIGINT at its default even when this test
+    runs as a background job, whose SIGINT the shell ignores (and the run keeps ignoring)."""
     return subprocess.Popen(
         [sys.executable, "-m", "crosscheck", "kinematics", "--quick", "--verbose",
          "--out", str(out)], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-        text=True, env={**os.environ, "OPENBLAS_NUM_THREADS": "1"})
+        text=True, env={**os.environ, "OPENBLAS_NUM_THREADS": "1"},
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
 
 
 @pytest.fixture(scope="module")
